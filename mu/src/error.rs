@@ -31,6 +31,15 @@ pub enum Error {
         /// What is wrong with it.
         why: String,
     },
+    /// A K-step failure of the D-K iteration (H∞ synthesis: assumptions, infeasible γ, ...).
+    #[error("K-step (H∞ synthesis): {0}")]
+    Hinf(#[from] robctl_hinf::Error),
+    /// A D-step failure of the D-K iteration (the magnitude fit of a scaling).
+    #[error("D-step (scaling fit): {0}")]
+    Sysid(#[from] robctl_sysid::Error),
+    /// A case this crate does not handle yet, named.
+    #[error("not implemented: {0}")]
+    NotImplemented(String),
 }
 
 /// `Result` with this crate's [`Error`].

@@ -1,19 +1,23 @@
 //! Structured singular value μ_Δ(M): a D-scaled upper bound with its scaling, a power-iteration
 //! lower bound with the destabilizing perturbation Δ (det(I − MΔ) = 0), both certified by
-//! direct evaluation, and frequency sweeps.
+//! direct evaluation, frequency sweeps, and μ-synthesis by D-K iteration ([`musyn`]).
 #![deny(missing_docs)]
 
 mod error;
 pub use error::{Error, Result};
 
+pub mod dscale;
 pub mod lower;
 pub mod mussv;
+pub mod musyn;
 pub mod structure;
 pub mod sweep;
 pub mod upper;
 
+pub use dscale::{DScaleOptions, DScales, block_scalings, fit_dscales, scale_plant, scaled_bound};
 pub use lower::{MuLower, mu_lower};
 pub use mussv::{MuBounds, mussv};
+pub use musyn::{DkIteration, Musyn, MusynOptions, musyn};
 pub use num_complex::Complex64;
 pub use structure::{Block, BlockStructure};
 pub use sweep::{MuSweep, mu_sweep, mu_sweep_frd};

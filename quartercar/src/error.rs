@@ -10,6 +10,15 @@ pub enum Error {
     /// An error of the identification layer.
     #[error(transparent)]
     Sysid(#[from] robctl_sysid::Error),
+    /// An error of the H∞ layer (the generalized plant's partition).
+    #[error(transparent)]
+    Hinf(#[from] robctl_hinf::Error),
+    /// An error of the μ layer (D-K iteration, μ sweeps).
+    #[error(transparent)]
+    Mu(#[from] robctl_mu::Error),
+    /// An error of the model-reduction layer.
+    #[error(transparent)]
+    Reduce(#[from] robctl_reduce::Error),
     /// A configuration (rig TOML) value is missing or invalid.
     #[error("configuration {path}: {why}")]
     Config {

@@ -14,11 +14,16 @@
 //! H∞/μ synthesis, controller reduction and the closed-loop validation are **not built
 //! yet**: [`run`] leaves their figures out of the report (it never fakes them).
 
+mod design;
 mod experiment;
 mod identify;
 mod uncertainty;
 mod validate;
 
+pub use design::{
+    Design, DesignOptions, DesignWeights, SynthesisFigures, design_controller, generalized_plant,
+    mu_grid, rp_structure,
+};
 pub use experiment::{Seeds, identification_experiment};
 pub use identify::{IdentFigures, Identified, ModeFigure, identify_model, mimo_h1};
 pub use uncertainty::{UncertaintyFigures, UncertaintyWeights, WeightBand, output_uncertainty};

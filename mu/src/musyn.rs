@@ -1,0 +1,322 @@
+//! μ-synthesis by D-K iteration, as MATLAB's `musyn`.
+//!
+//! References: J. C. Doyle, "Structured uncertainty in control system design", 24th IEEE CDC
+//! (1985); K. Zhou, J. C. Doyle, K. Glover, *Robust and Optimal Control* (1996), §11.5;
+//! S. Skogestad and I. Postlethwaite, *Multivariable Feedback Control* (2nd ed., 2005), §8.12.
+//!
+//! Iteration k: the K-step designs the H∞-optimal controller of the D-scaled plant
+//! `diag(D̂_L, I) P diag(D̂_R⁻¹, I)` ([`robctl_hinf::hinfsyn`], γ by bisection, every γ
+//! verified on the closed loop); the μ upper bound of `F_l(P, K)` (the unscaled closed loop)
+//! is swept over the grid; the D-step fits the new pointwise scalings ([`fit_dscales`], order
+//! chosen by the bound it reaches). Iteration 0 uses D = I, so it is plain H∞ synthesis.
+//!
+//! Robustness. D-K is not convex jointly and can diverge, typically because a low-order fit
+//! of the scalings is poor where μ peaks. So: (1) the orders are chosen by the bound they
+//! reach; (2) the best controller seen is kept and returned, never a worse one; (3) when an
+//! iterate is worse than the best, the next D-step starts again from the best iterate's
+//! scalings with a higher maximum order; (4) the iteration stops after `patience` iterations
+//! without a relative improvement of `min_improvement`.
+//!
+//! Real parametric blocks are treated as complex (D-K, not D-G-K): the bound stays valid but
+//! may be conservative.
+
+use robctl_hinf::{GeneralizedPlant, HinfOptions, hinfsyn};
+use robctl_lti::StateSpace;
+
+use crate::dscale::{DScaleOptions, DScales, fit_dscales, scale_plant};
+use crate::structure::BlockStructure;
+use crate::sweep::{MuSweep, mu_sweep_frd};
+use crate::{Error, Result};
+
+/// Options of [`musyn`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct MusynOptions {
+    /// The frequency grid of the μ sweeps and D fits (rad/s, positive, increasing).
+    pub freqs: Vec<f64>,
+    /// The largest number of D-K iterations after iteration 0 (default 10).
+    pub max_iterations: usize,
+    /// Stop after this many iterations without improvement (default 2).
+    pub patience: usize,
+    /// The relative decrease of the peak μ that counts as an improvement (default 1e-3).
+    pub min_improvement: f64,
+    /// The D-step's options.
+    pub dscale: DScaleOptions,
+    /// The K-step's options (default: `HinfOptions` with `rtol = 1e-3`).
+    pub hinf: HinfOptions,
+}
+
+impl MusynOptions {
+    /// Defaults on the given grid (rad/s).
+    ///
+    /// # Example
+    /// ```
+    /// use robctl_mu::MusynOptions;
+    /// let o = MusynOptions::new(vec![0.1, 1.0, 10.0]);
+    /// assert_eq!((o.max_iterations, o.patience), (10, 2));
+    /// ```
+    pub fn new(freqs: Vec<f64>) -> Self {
+        MusynOptions {
+            freqs,
+            max_iterations: 10,
+            patience: 2,
+            min_improvement: 1e-3,
+            dscale: DScaleOptions::default(),
+            hinf: HinfOptions {
+                rtol: 1e-3,
+                ..HinfOptions::default()
+            },
+        }
+    }
+}
+
+/// One iteration of the D-K history.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DkIteration {
+    /// 0 for the D = I design.
+    pub iteration: usize,
+    /// The K-step's verified γ on the scaled plant (≥ the peak μ of this controller).
+    pub gamma: f64,
+    /// The peak μ upper bound of `F_l(P, K)` on the grid.
+    pub mu_peak: f64,
+    /// Where it peaks (rad/s).
+    pub mu_peak_freq: f64,
+    /// The peak μ lower bound on the grid (0 with real blocks).
+    pub mu_lower_peak: f64,
+    /// The orders of the D-scales this K-step used (one per block).
+    pub d_orders: Vec<usize>,
+    /// The bound the fitted scalings give on the previous (or best) controller, the start of
+    /// this K-step (NaN at iteration 0).
+    pub d_fitted_bound: f64,
+    /// The controller's order.
+    pub k_order: usize,
+}
+
+/// The result of [`musyn`].
+#[derive(Clone, Debug)]
+pub struct Musyn {
+    /// The best controller found (`u = K y`).
+    pub k: StateSpace,
+    /// `F_l(P, K)`, the unscaled closed loop of the best controller.
+    pub closed_loop: StateSpace,
+    /// Its peak μ upper bound on the grid.
+    pub mu_peak: f64,
+    /// The iteration it came from.
+    pub best_iteration: usize,
+    /// Its μ sweep (bounds, scalings and certificates at every grid point).
+    pub sweep: MuSweep,
+    /// The D-scales its K-step used.
+    pub dscales: DScales,
+    /// Every iteration, in order.
+    pub history: Vec<DkIteration>,
+    /// Why the iteration stopped.
+    pub stopped: String,
+}
+
+fn check_options(o: &MusynOptions) -> Result<()> {
+    let bad = |why: String| {
+        Err(Error::Argument {
+            what: "MusynOptions".into(),
+            why,
+        })
+    };
+    if o.freqs.len() < 2 {
+        return bad(format!(
+            "the grid has {} frequencies; at least 2 are needed",
+            o.freqs.len()
+        ));
+    }
+    if o.freqs.iter().any(|w| !(w.is_finite() && *w > 0.0))
+        || o.freqs.windows(2).any(|p| p[1] <= p[0])
+    {
+        return bad("the grid must be positive, finite and strictly increasing".into());
+    }
+    if !(o.min_improvement >= 0.0 && o.min_improvement < 1.0) {
+        return bad(format!(
+            "min_improvement = {} must be in [0, 1)",
+            o.min_improvement
+        ));
+    }
+    Ok(())
+}
+
+struct Iterate {
+    k: StateSpace,
+    closed_loop: StateSpace,
+    frd: robctl_lti::Frd,
+    sweep: MuSweep,
+    dscales: DScales,
+}
+
+/// One K-step with the scalings `d`, and the μ sweep of the resulting closed loop.
+fn k_step(
+    plant: &GeneralizedPlant,
+    s: &BlockStructure,
+    d: DScales,
+    opts: &MusynOptions,
+) -> Result<(Iterate, f64)> {
+    let pd = scale_plant(plant, s, &d.fits)?;
+    let sol = hinfsyn(&pd, &opts.hinf)?;
+    let closed_loop = plant.sys().lft(&sol.k)?;
+    if !closed_loop.is_stable()? {
+        return Err(Error::Argument {
+            what: "K-step".into(),
+            why: "the closed loop F_l(P, K) is not stable".into(),
+        });
+    }
+    let frd = closed_loop.freqresp(&opts.freqs)?;
+    let sweep = mu_sweep_frd(&frd, s)?;
+    Ok((
+        Iterate {
+            k: sol.k,
+            closed_loop,
+            frd,
+            sweep,
+            dscales: d,
+        },
+        sol.gamma,
+    ))
+}
+
+/// μ-synthesis by D-K iteration (module docs: the method and its safeguards).
+///
+/// `structure` is the uncertainty structure of `M = F_l(P, K)`, the map from `w` (the first
+/// `nw` inputs of P) to `z` (its first `nz` outputs): the uncertainty blocks and, for robust
+/// performance, the performance block last. Returns the best controller seen with the whole
+/// history.
+///
+/// # Errors
+/// [`Error::Argument`] for bad options; [`Error::Dimension`] if the structure does not match
+/// the plant's `w → z` partition; [`Error::NotImplemented`] for repeated scalar blocks of
+/// size > 1; the K-step's error ([`Error::Hinf`]) if iteration 0 fails (later failures stop
+/// the iteration and are reported in [`Musyn::stopped`]).
+///
+/// # Example
+/// ```
+/// use nalgebra::dmatrix;
+/// use robctl_hinf::GeneralizedPlant;
+/// use robctl_lti::StateSpace;
+/// use robctl_mu::{musyn, BlockStructure, MusynOptions};
+/// // P: one uncertainty channel (w₁ → z₁) and one performance channel (w₂ → z₂) around
+/// // the plant 1/(s + 1) with control u and measurement y.
+/// let a = dmatrix![-1.0];
+/// let b = dmatrix![1.0, 1.0, 1.0];
+/// let c = dmatrix![0.5; 1.0; 1.0];
+/// let d = dmatrix![0.0, 0.0, 0.5; 0.0, 0.0, 0.1; 0.0, 1.0, 0.0];
+/// let p = GeneralizedPlant::new(StateSpace::new(a, b, c, d)?, 1, 1)?;
+/// let s = BlockStructure::from_blk(&[[1, 1], [1, 1]])?;
+/// let w: Vec<f64> = (0..40).map(|k| 10f64.powf(-2.0 + 4.0 * k as f64 / 39.0)).collect();
+/// let r = musyn(&p, &s, &MusynOptions::new(w))?;
+/// // Never worse than the D = I design, and the best iterate is the one returned.
+/// assert!(r.mu_peak <= r.history[0].mu_peak);
+/// assert_eq!(r.mu_peak, r.history[r.best_iteration].mu_peak);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[doc(alias = "dksyn")]
+pub fn musyn(
+    plant: &GeneralizedPlant,
+    structure: &BlockStructure,
+    opts: &MusynOptions,
+) -> Result<Musyn> {
+    check_options(opts)?;
+    let (nz, nw) = structure.m_shape();
+    if plant.nz() != nz || plant.nw() != nw {
+        return Err(Error::Dimension {
+            what: "generalized plant vs structure".into(),
+            expected: format!("w → z of size {nz}×{nw} (the structure's M)"),
+            found: format!("{}×{}", plant.nz(), plant.nw()),
+        });
+    }
+    let (first, gamma0) = k_step(plant, structure, DScales::identity(structure)?, opts)?;
+    let mut history = vec![record(0, gamma0, &first, f64::NAN)];
+    let mut best = first;
+    let mut best_iteration = 0;
+    let mut current_is_best = true;
+    let mut since_improvement = 0;
+    let mut extra_order = 0;
+    let mut stopped = format!("the iteration limit ({}) was reached", opts.max_iterations);
+    for it in 1..=opts.max_iterations {
+        // D-step: from the current iterate when it is the best; otherwise restart from the
+        // best with a higher maximum order (the usual cause of divergence is a poor fit).
+        if !current_is_best {
+            extra_order += 1;
+        }
+        let mut dopt = opts.dscale.clone();
+        dopt.max_order += extra_order;
+        // A fitted scaling can make the K-step fail (a pole or zero of D̂ near the axis
+        // breaks an assumption numerically); lower orders are then tried before giving up.
+        let mut outcome = None;
+        let mut why = String::new();
+        loop {
+            match fit_dscales(&best.frd, structure, &best.sweep, &dopt) {
+                Ok(d) => {
+                    let q = d.orders.iter().copied().max().unwrap_or(0);
+                    let fitted = d.fitted_bound;
+                    match k_step(plant, structure, d, opts) {
+                        Ok(x) => {
+                            outcome = Some((x, fitted));
+                            break;
+                        }
+                        Err(e) => {
+                            why = format!("the K-step with D-scales of order {q} failed: {e}")
+                        }
+                    }
+                    if q == 0 {
+                        break;
+                    }
+                    dopt.max_order = q - 1;
+                }
+                Err(e) => {
+                    why = format!("the D-step failed: {e}");
+                    break;
+                }
+            }
+        }
+        let Some(((next, gamma), fitted)) = outcome else {
+            stopped = format!("iteration {it}: {why}");
+            break;
+        };
+        history.push(record(it, gamma, &next, fitted));
+        let mu = next.sweep.peak_upper();
+        let best_mu = best.sweep.peak_upper();
+        if mu < best_mu * (1.0 - opts.min_improvement) {
+            since_improvement = 0;
+        } else {
+            since_improvement += 1;
+        }
+        current_is_best = mu < best_mu;
+        if current_is_best {
+            best = next;
+            best_iteration = it;
+        }
+        if since_improvement >= opts.patience {
+            stopped = format!(
+                "peak μ did not improve by {} (relative) in {} iterations",
+                opts.min_improvement, opts.patience
+            );
+            break;
+        }
+    }
+    Ok(Musyn {
+        mu_peak: best.sweep.peak_upper(),
+        k: best.k,
+        closed_loop: best.closed_loop,
+        best_iteration,
+        sweep: best.sweep,
+        dscales: best.dscales,
+        history,
+        stopped,
+    })
+}
+
+fn record(iteration: usize, gamma: f64, x: &Iterate, d_fitted_bound: f64) -> DkIteration {
+    DkIteration {
+        iteration,
+        gamma,
+        mu_peak: x.sweep.peak_upper(),
+        mu_peak_freq: x.sweep.peak_freq(),
+        mu_lower_peak: x.sweep.peak_lower(),
+        d_orders: x.dscales.orders.clone(),
+        d_fitted_bound,
+        k_order: x.k.nx(),
+    }
+}

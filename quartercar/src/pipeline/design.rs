@@ -1,0 +1,405 @@
+//! Stages 6–7: the performance weights, the generalized plant, μ-synthesis by D-K iteration
+//! and the controller reduction by optimal Hankel-norm approximation (the paper's §IV–V,
+//! TARGETS.md §3).
+//!
+//! The generalized plant (TARGETS.md §3) has inputs `[u_Δb, u_Δw, w_r, i_v]` and outputs
+//! `[v_Δb, v_Δw, z_P, z_u, y_b, y_w]`:
+//!
+//! ```text
+//! (a_b0, a_w0) = G [Wr w_r; i_v]          nominal accelerations
+//! v_Δb = W_Δb a_b0,  v_Δw = W_Δw a_w0     into the multiplicative output uncertainty
+//! z_P = Wp (a_b0 + u_Δb),  z_u = Wu i_v   performance
+//! y = (a_b0 + u_Δb, a_w0 + u_Δw)          measured, u = i_v = K y
+//! ```
+//!
+//! The structure of `M = F_l(P, K)` is Δ = diag(δ_b, δ_w, Δ_P): two complex scalars for the
+//! uncertainty and a full 1×2 performance block (`w_r` ← `[z_P, z_u]`).
+
+use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, dmatrix};
+use robctl_hinf::GeneralizedPlant;
+use robctl_lti::{Discretization, StateSpace, append};
+use robctl_mu::{BlockStructure, DkIteration, MuSweep, MusynOptions, mu_sweep, musyn};
+use robctl_reduce::{Order, hankelmr};
+
+use super::identify::Identified;
+use super::uncertainty::UncertaintyWeights;
+use crate::error::{Error, Result};
+
+/// The design weights of TARGETS.md §3 (the fixed-Wp protocol).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignWeights {
+    /// Gain of Wp.
+    pub k_p: f64,
+    /// Lower corner of Wp's band \[Hz\].
+    pub f_l: f64,
+    /// Upper corner of Wp's band \[Hz\].
+    pub f_h: f64,
+    /// Gain of the road weight Wr \[m\].
+    pub k_r: f64,
+    /// Wu (a constant).
+    pub w_u: f64,
+}
+
+impl Default for DesignWeights {
+    /// TARGETS.md §3: k_p = 12, 0.5–11 Hz, k_r = 0.0101 m, Wu = 1.
+    fn default() -> Self {
+        DesignWeights {
+            k_p: 12.0,
+            f_l: 0.5,
+            f_h: 11.0,
+            k_r: 0.0101,
+            w_u: 1.0,
+        }
+    }
+}
+
+fn siso(a: f64, b: f64, c: f64, d: f64) -> Result<StateSpace> {
+    Ok(StateSpace::new(
+        dmatrix![a],
+        dmatrix![b],
+        dmatrix![c],
+        dmatrix![d],
+    )?)
+}
+
+impl DesignWeights {
+    /// `Wp = k_p [(s/ω_l)/(1 + s/ω_l)]² / (1 + s/ω_h)²` (4 states).
+    ///
+    /// # Errors
+    /// [`Error::Argument`] for non-positive or non-finite corners or gain.
+    ///
+    /// # Example
+    /// ```
+    /// use robctl_quartercar::pipeline::DesignWeights;
+    /// let wp = DesignWeights::default().wp()?;
+    /// // In the band the gain is about k_p = 12.
+    /// let g = wp.evalfr(robctl_lti::Complex64::new(0.0, 2.0 * std::f64::consts::PI * 2.3))?;
+    /// assert!((g[(0, 0)].norm() - 12.0).abs() < 1.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn wp(&self) -> Result<StateSpace> {
+        self.check()?;
+        let (wl, wh) = (2.0 * PI * self.f_l, 2.0 * PI * self.f_h);
+        // (s/ω_l)/(1 + s/ω_l) = 1 − 1/(1 + s/ω_l); 1/(1 + s/ω_h).
+        let hp = siso(-wl, wl, -1.0, 1.0)?;
+        let lp = siso(-wh, wh, 1.0, 0.0)?;
+        let k = StateSpace::gain(dmatrix![self.k_p])?;
+        Ok((&(&(&(&k * &hp)? * &hp)? * &lp)? * &lp)?)
+    }
+
+    /// `Wr = k_r (1 + s/(2π·50))/(1 + s/(2π·0.2))` (1 state).
+    ///
+    /// # Errors
+    /// [`Error::Argument`] for a non-positive or non-finite gain.
+    ///
+    /// # Example
+    /// ```
+    /// use robctl_quartercar::pipeline::DesignWeights;
+    /// let wr = DesignWeights::default().wr()?;
+    /// assert!((wr.dcgain()?[(0, 0)] - 0.0101).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn wr(&self) -> Result<StateSpace> {
+        self.check()?;
+        let (w0, w1) = (2.0 * PI * 0.2, 2.0 * PI * 50.0);
+        siso(-w0, w0, self.k_r * (1.0 - w0 / w1), self.k_r * w0 / w1)
+    }
+
+    fn check(&self) -> Result<()> {
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        if !(ok(self.k_p) && ok(self.f_l) && ok(self.f_h) && ok(self.k_r) && ok(self.w_u)) {
+            return Err(Error::Argument {
+                what: "design weights".into(),
+                why: format!("every gain and corner must be positive and finite: {self:?}"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The robust-performance structure Δ = diag(δ_b, δ_w, Δ_P), Δ_P ∈ ℂ^{1×2}.
+///
+/// # Example
+/// ```
+/// let s = robctl_quartercar::pipeline::rp_structure()?;
+/// assert_eq!(s.m_shape(), (4, 3));
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+///
+/// # Errors
+/// None in practice (the structure is fixed and valid); the type is that of
+/// [`BlockStructure::new`].
+pub fn rp_structure() -> Result<BlockStructure> {
+    Ok(BlockStructure::new(vec![
+        robctl_mu::Block::RepeatedComplex(1),
+        robctl_mu::Block::RepeatedComplex(1),
+        robctl_mu::Block::Full { rows: 1, cols: 2 },
+    ])?)
+}
+
+/// The generalized plant of the module docs from the identified `g` (inputs `[x_a, i_v]`,
+/// outputs `[a_b, a_w]`) and the uncertainty weights `w_ab`, `w_aw`.
+///
+/// # Errors
+/// [`Error::Argument`] if `g` is not 2×2 or a weight is not SISO; the algebra's errors.
+///
+/// # Example
+/// ```
+/// use nalgebra::dmatrix;
+/// use robctl_lti::StateSpace;
+/// use robctl_quartercar::pipeline::{generalized_plant, DesignWeights};
+/// let g = StateSpace::new(dmatrix![-1.0], dmatrix![1.0, 1.0], dmatrix![1.0; 1.0],
+///                         dmatrix![0.0, 0.0; 0.0, 0.0])?;
+/// let w = StateSpace::gain(dmatrix![0.5])?;
+/// let p = generalized_plant(&g, &w, &w, &DesignWeights::default())?;
+/// assert_eq!((p.nw(), p.nz(), p.nmeas(), p.ncon()), (3, 4, 2, 1));
+/// assert_eq!(p.nx(), 1 + 1 + 4);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn generalized_plant(
+    g: &StateSpace,
+    w_ab: &StateSpace,
+    w_aw: &StateSpace,
+    weights: &DesignWeights,
+) -> Result<GeneralizedPlant> {
+    if g.ny() != 2 || g.nu() != 2 || [w_ab, w_aw].iter().any(|w| w.ny() != 1 || w.nu() != 1) {
+        return Err(Error::Argument {
+            what: "generalized plant".into(),
+            why: format!(
+                "G must be 2×2 ([x_a, i_v] → [a_b, a_w]) and the weights SISO; got G {}×{}",
+                g.ny(),
+                g.nu()
+            ),
+        });
+    }
+    let one = StateSpace::gain(dmatrix![1.0])?;
+    // G_w: [w_r, i_v] → [a_b0, a_w0], then [a_b0, a_w0, i_v].
+    let gw = (g * &append(&[&weights.wr()?, &one])?)?;
+    let pass_iv = StateSpace::gain(dmatrix![0.0, 1.0])?;
+    let gw = robctl_lti::vstack(&[&gw, &pass_iv])?;
+    // X: [u_Δb, u_Δw, w_r, i_v] → [u_Δb, u_Δw, a_b0, a_w0, i_v].
+    let x = append(&[&StateSpace::gain(DMatrix::identity(2, 2))?, &gw])?;
+    // L: → [a_b0, a_w0, a_b0 + u_Δb, i_v, a_b0 + u_Δb, a_w0 + u_Δw].
+    let l = StateSpace::gain(dmatrix![
+        0.0, 0.0, 1.0, 0.0, 0.0;
+        0.0, 0.0, 0.0, 1.0, 0.0;
+        1.0, 0.0, 1.0, 0.0, 0.0;
+        0.0, 0.0, 0.0, 0.0, 1.0;
+        1.0, 0.0, 1.0, 0.0, 0.0;
+        0.0, 1.0, 0.0, 1.0, 0.0
+    ])?;
+    let wu = StateSpace::gain(dmatrix![weights.w_u])?;
+    let w = append(&[w_ab, w_aw, &weights.wp()?, &wu, &one, &one])?;
+    let p = (&(&w * &l)? * &x)?;
+    Ok(GeneralizedPlant::new(p, 2, 1)?)
+}
+
+/// The grid of TARGETS.md §3: 240 log-spaced frequencies from 0.05 to 316 Hz, in rad/s.
+///
+/// # Example
+/// ```
+/// let w = robctl_quartercar::pipeline::mu_grid();
+/// assert_eq!(w.len(), 240);
+/// assert!((w[0] / (2.0 * std::f64::consts::PI) - 0.05).abs() < 1e-12);
+/// ```
+pub fn mu_grid() -> Vec<f64> {
+    let (lo, hi) = (0.05f64.log10(), 316.0f64.log10());
+    (0..240)
+        .map(|k| 2.0 * PI * 10f64.powf(lo + (hi - lo) * k as f64 / 239.0))
+        .collect()
+}
+
+/// The synthesis and reduction figures (TARGETS.md S1–S7).
+#[derive(Debug, Clone)]
+pub struct SynthesisFigures {
+    /// S1: order of the generalized plant.
+    pub plant_order: usize,
+    /// S2: peak μ_RP of the D = I (H∞) design.
+    pub mu_iter0: f64,
+    /// S3: peak μ_RP of the best D-K iterate.
+    pub mu_best: f64,
+    /// The iteration of the best iterate.
+    pub best_iteration: usize,
+    /// S4: order of the full controller.
+    pub k_order_full: usize,
+    /// S5: order of the reduced controller.
+    pub k_order_reduced: usize,
+    /// Peak μ_RP with the reduced controller.
+    pub mu_reduced: f64,
+    /// S6: `mu_reduced − mu_best`.
+    pub mu_reduced_minus_full: f64,
+    /// S7: peak robust-stability μ (the two uncertainty blocks), full controller.
+    pub mu_rs: f64,
+    /// S7: peak nominal performance `σ̄(M₂₂)` (w_r → [z_P, z_u]), full controller.
+    pub nominal_performance: f64,
+    /// The D-K history.
+    pub history: Vec<DkIteration>,
+    /// Why D-K stopped.
+    pub stopped: String,
+    /// For each reduced order tried: `(order, peak μ_RP or ∞ if the loop is unstable)`.
+    pub reduction_tried: Vec<(usize, f64)>,
+}
+
+/// The result of stages 6–7.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// The generalized plant.
+    pub plant: GeneralizedPlant,
+    /// The full μ controller (continuous time).
+    pub k_full: StateSpace,
+    /// The reduced controller (continuous time).
+    pub k_reduced: StateSpace,
+    /// The reduced controller discretized by Tustin at the rig's rate.
+    pub k_discrete: StateSpace,
+    /// μ_RP over the grid with the full controller.
+    pub sweep_full: MuSweep,
+    /// μ_RP over the grid with the reduced controller.
+    pub sweep_reduced: MuSweep,
+    /// S1–S7.
+    pub figures: SynthesisFigures,
+}
+
+/// Options of [`design_controller`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignOptions {
+    /// The weights.
+    pub weights: DesignWeights,
+    /// The sampling time of the discrete controller \[s\].
+    pub dt: f64,
+    /// The largest loss of μ accepted for the reduction (TARGETS.md S6: 0.05).
+    pub mu_tolerance: f64,
+    /// The largest reduced order tried.
+    pub max_reduced_order: usize,
+}
+
+impl Default for DesignOptions {
+    fn default() -> Self {
+        DesignOptions {
+            weights: DesignWeights::default(),
+            dt: 1e-3,
+            mu_tolerance: 0.05,
+            max_reduced_order: 20,
+        }
+    }
+}
+
+/// Stages 6–7: the generalized plant, D-K iteration, Hankel-norm reduction (smallest order
+/// whose μ_RP is within `mu_tolerance` of the full controller's, closed loop stable) and
+/// Tustin discretization.
+///
+/// # Errors
+/// The synthesis errors ([`Error::Mu`]); [`Error::Argument`] if no reduced order keeps the
+/// closed loop stable.
+///
+/// # Example
+/// ```no_run
+/// // no_run: needs an identified model (stages 1–4, a few seconds in release).
+/// use robctl_quartercar::pipeline::*;
+/// use robctl_quartercar::rig::{Rig, RigConfig};
+/// let rig = Rig::new(RigConfig::default())?;
+/// let rec = identification_experiment(&rig, 300.0, &Seeds::default())?;
+/// let id = identify_model(mimo_h1(&rec)?)?;
+/// let unc = output_uncertainty(&id)?;
+/// let d = design_controller(&id, &unc, &DesignOptions::default())?;
+/// assert!(d.figures.mu_best < 1.0);
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn design_controller(
+    id: &Identified,
+    unc: &UncertaintyWeights,
+    opts: &DesignOptions,
+) -> Result<Design> {
+    let plant = generalized_plant(
+        &id.fit.model,
+        &unc.weights[0].sys,
+        &unc.weights[1].sys,
+        &opts.weights,
+    )?;
+    let s = rp_structure()?;
+    let grid = mu_grid();
+    let dk = musyn(&plant, &s, &MusynOptions::new(grid.clone()))?;
+    let mu_full = dk.mu_peak;
+    let k_full = dk.k.clone();
+
+    // S7: robust stability (the two uncertainty channels) and nominal performance.
+    let m = dk.closed_loop.freqresp(&grid)?;
+    let rs_s = BlockStructure::new(vec![
+        robctl_mu::Block::RepeatedComplex(1),
+        robctl_mu::Block::RepeatedComplex(1),
+    ])?;
+    let rs = robctl_mu::mu_sweep_frd(&m.select(&[0, 1], &[0, 1])?, &rs_s)?.peak_upper();
+    let np = m
+        .select(&[2, 3], &[2])?
+        .sigma()
+        .column(0)
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
+
+    // Stage 7: the smallest Hankel-norm approximation that keeps μ.
+    let mut tried = Vec::new();
+    let mut chosen: Option<(StateSpace, MuSweep)> = None;
+    let mut best_bad: Option<(f64, StateSpace, MuSweep)> = None;
+    for r in 1..=opts.max_reduced_order.min(k_full.nx()) {
+        let Ok(hk) = hankelmr(&k_full, Order::Fixed(r)) else {
+            continue;
+        };
+        let kr = hk.reduced.sys;
+        let cl = plant.sys().lft(&kr)?;
+        if !cl.is_stable()? {
+            tried.push((kr.nx(), f64::INFINITY));
+            continue;
+        }
+        let sw = mu_sweep(&cl, &grid, &s)?;
+        let mu = sw.peak_upper();
+        tried.push((kr.nx(), mu));
+        if mu - mu_full <= opts.mu_tolerance {
+            chosen = Some((kr, sw));
+            break;
+        }
+        if best_bad.as_ref().is_none_or(|b| mu < b.0) {
+            best_bad = Some((mu, kr, sw));
+        }
+    }
+    let (k_reduced, sweep_reduced) = match (chosen, best_bad) {
+        (Some(c), _) => c,
+        (None, Some((_, k, sw))) => (k, sw),
+        (None, None) => {
+            return Err(Error::Argument {
+                what: "controller reduction".into(),
+                why: format!(
+                    "no Hankel-norm approximation of order ≤ {} keeps the closed loop stable",
+                    opts.max_reduced_order
+                ),
+            });
+        }
+    };
+    let k_discrete = k_reduced.c2d(opts.dt, Discretization::Tustin { prewarp: None })?;
+    let mu_reduced = sweep_reduced.peak_upper();
+    let figures = SynthesisFigures {
+        plant_order: plant.nx(),
+        mu_iter0: dk.history[0].mu_peak,
+        mu_best: mu_full,
+        best_iteration: dk.best_iteration,
+        k_order_full: k_full.nx(),
+        k_order_reduced: k_reduced.nx(),
+        mu_reduced,
+        mu_reduced_minus_full: mu_reduced - mu_full,
+        mu_rs: rs,
+        nominal_performance: np,
+        history: dk.history.clone(),
+        stopped: dk.stopped.clone(),
+        reduction_tried: tried,
+    };
+    Ok(Design {
+        plant,
+        k_full,
+        k_reduced,
+        k_discrete,
+        sweep_full: dk.sweep,
+        sweep_reduced,
+        figures,
+    })
+}
