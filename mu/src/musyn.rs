@@ -43,6 +43,16 @@ pub struct MusynOptions {
     pub dscale: DScaleOptions,
     /// The K-step's options (default: `HinfOptions` with `rtol = 1e-3`).
     pub hinf: HinfOptions,
+    /// Suboptimality of each K-step: after the γ iteration finds `γ_opt`, the controller is
+    /// the central one at `gamma_backoff·γ_opt` (default 1: the optimal one). Near `γ_opt`
+    /// the central controller is ill-conditioned (`I − γ⁻²Y∞X∞` nearly singular) and has
+    /// fast, lightly damped modes; a few per cent of γ buys a much tamer controller.
+    /// Must be in `[1, 2]`.
+    pub gamma_backoff: f64,
+    /// The hard cap on the D-scale order: after a worse iterate the D-step refits from the
+    /// best one with `dscale.max_order` raised by one each time, up to this (default 8; set
+    /// it to `dscale.max_order` to keep a fixed order, as a protocol may prescribe).
+    pub max_dscale_order: usize,
 }
 
 impl MusynOptions {
@@ -65,6 +75,8 @@ impl MusynOptions {
                 rtol: 1e-3,
                 ..HinfOptions::default()
             },
+            gamma_backoff: 1.0,
+            max_dscale_order: 8,
         }
     }
 }
@@ -130,6 +142,12 @@ fn check_options(o: &MusynOptions) -> Result<()> {
     {
         return bad("the grid must be positive, finite and strictly increasing".into());
     }
+    if !(1.0..=2.0).contains(&o.gamma_backoff) {
+        return bad(format!(
+            "gamma_backoff = {} must be in [1, 2]",
+            o.gamma_backoff
+        ));
+    }
     if !(o.min_improvement >= 0.0 && o.min_improvement < 1.0) {
         return bad(format!(
             "min_improvement = {} must be in [0, 1)",
@@ -147,6 +165,26 @@ struct Iterate {
     dscales: DScales,
 }
 
+/// The plant in balanced state coordinates (`D⁻¹AD`, `D⁻¹B`, `CD`, `D` a diagonal of powers
+/// of 2 from LAPACK `dgebal`'s scaling loop: exact, no rounding). The controller does not
+/// depend on the plant's state coordinates, but the rank tests of the H∞ assumptions are
+/// relative to `‖[A − jωI, B; C, D]‖`, and the D-scaled plants of the quarter car reach
+/// `‖A‖ ≈ 3·10⁵` unbalanced against `2·10³` balanced: near-axis weight poles then fail A4
+/// spuriously.
+fn balanced(p: &GeneralizedPlant) -> Result<GeneralizedPlant> {
+    let sys = p.sys();
+    if sys.nx() == 0 {
+        return Ok(p.clone());
+    }
+    let bal = robctl_lti::balance(sys.a())?;
+    let t = nalgebra::DMatrix::from_diagonal(&bal.scale);
+    Ok(GeneralizedPlant::new(
+        sys.similarity(&t)?,
+        p.nmeas(),
+        p.ncon(),
+    )?)
+}
+
 /// One K-step with the scalings `d`, and the μ sweep of the resulting closed loop.
 fn k_step(
     plant: &GeneralizedPlant,
@@ -154,8 +192,29 @@ fn k_step(
     d: DScales,
     opts: &MusynOptions,
 ) -> Result<(Iterate, f64)> {
-    let pd = scale_plant(plant, s, &d.fits)?;
-    let sol = hinfsyn(&pd, &opts.hinf)?;
+    // As given first; in balanced coordinates when that fails (see `balanced`).
+    let scaled = scale_plant(plant, s, &d.fits)?;
+    let (pd, mut sol) = match hinfsyn(&scaled, &opts.hinf) {
+        Ok(sol) => (scaled, sol),
+        Err(first) => {
+            let pb = balanced(&scaled)?;
+            match hinfsyn(&pb, &opts.hinf) {
+                Ok(sol) => (pb, sol),
+                Err(_) => return Err(first.into()),
+            }
+        }
+    };
+    if opts.gamma_backoff > 1.0 {
+        let sub = HinfOptions {
+            gamma: Some(sol.gamma * opts.gamma_backoff),
+            ..opts.hinf.clone()
+        };
+        // The suboptimal design exists whenever the optimal one does (γ > γ_opt); should
+        // it fail numerically, the optimal controller is kept.
+        if let Ok(k) = hinfsyn(&pd, &sub) {
+            sol = k;
+        }
+    }
     let closed_loop = plant.sys().lft(&sol.k)?;
     if !closed_loop.is_stable()? {
         return Err(Error::Argument {
@@ -233,6 +292,7 @@ pub fn musyn(
     let mut current_is_best = true;
     let mut since_improvement = 0;
     let mut extra_order = 0;
+    let mut tried_from_best: Vec<(usize, Vec<usize>)> = Vec::new();
     let mut stopped = format!("the iteration limit ({}) was reached", opts.max_iterations);
     for it in 1..=opts.max_iterations {
         // D-step: from the current iterate when it is the best; otherwise restart from the
@@ -241,7 +301,8 @@ pub fn musyn(
             extra_order += 1;
         }
         let mut dopt = opts.dscale.clone();
-        dopt.max_order += extra_order;
+        dopt.max_order =
+            (dopt.max_order + extra_order).min(opts.max_dscale_order.max(dopt.max_order));
         // A fitted scaling can make the K-step fail (a pole or zero of D̂ near the axis
         // breaks an assumption numerically); lower orders are then tried before giving up.
         let mut outcome = None;
@@ -249,6 +310,17 @@ pub fn musyn(
         loop {
             match fit_dscales(&best.frd, structure, &best.sweep, &dopt) {
                 Ok(d) => {
+                    // The same D orders from the same best iterate give the same K again.
+                    let attempt = (best_iteration, d.orders.clone());
+                    if tried_from_best.contains(&attempt) {
+                        why = format!(
+                            "the D-step repeated an earlier fit (orders {:?}) from iteration \
+                             {best_iteration}",
+                            d.orders
+                        );
+                        break;
+                    }
+                    tried_from_best.push(attempt);
                     let q = d.orders.iter().copied().max().unwrap_or(0);
                     let fitted = d.fitted_bound;
                     match k_step(plant, structure, d, opts) {
@@ -275,6 +347,7 @@ pub fn musyn(
             stopped = format!("iteration {it}: {why}");
             break;
         };
+
         history.push(record(it, gamma, &next, fitted));
         let mu = next.sweep.peak_upper();
         let best_mu = best.sweep.peak_upper();

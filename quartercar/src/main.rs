@@ -1,9 +1,9 @@
 //! `quartercar`: the paper's pipeline as a command-line program.
 //!
 //! `quartercar reproduce [--out DIR] [--seed-road N --seed-iv N --seed-noise N] [--quick]
-//! [--quiet]` (the default subcommand) runs the stages that are built (identification,
-//! uncertainty, passive / open-loop validation) and writes `DIR/report.json` and
-//! `DIR/report.md`. Synthesis, reduction and the closed-loop validation are not built yet.
+//! [--quiet]` (the default subcommand) runs the whole pipeline (identification, uncertainty,
+//! passive / open-loop validation, μ-synthesis, reduction, closed-loop validation on the rig)
+//! and writes `DIR/report.json` and `DIR/report.md`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -62,6 +62,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<bool, String> {
             noise: a.seed_noise,
         },
         seconds: if a.quick { 60.0 } else { 300.0 },
+        ..PipelineOptions::default()
     };
     let quiet = a.quiet;
     let res = run(&rig, &opts, |stage| {
@@ -93,12 +94,15 @@ fn reproduce(a: &ReproduceArgs) -> Result<bool, String> {
                             if m { "met" } else { "MISSED" }
                         );
                     }
-                    _ => println!("{id:<4} {key:<55} {:>10} {band:<16} not built", "–"),
+                    _ => println!("{id:<4} {key:<55} {:>10} {band:<16} missing", "–"),
                 }
             }
         }
         println!(
-            "NOTE: synthesis (mu D-K), controller reduction and closed-loop validation are not built yet; their figures are absent."
+            "D-K: {}",
+            doc.pointer("/synthesis/dk_stopped")
+                .and_then(|v| v.as_str())
+                .unwrap_or("?")
         );
         println!("wrote {}", a.out.join("report.json").display());
     }

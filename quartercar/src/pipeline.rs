@@ -9,17 +9,21 @@
 //! 3. [`identify_model`]: the parametric 2 × 2 fit (order 6, `s²` zeros, delay on `i_v`,
 //!    first-order Padé) and the figures I2–I9;
 //! 4. [`output_uncertainty`]: multiplicative output uncertainty weights and U1–U4;
-//! 5. [`passive_validation`]: passive and open-loop runs, I10–I12.
-//!
-//! H∞/μ synthesis, controller reduction and the closed-loop validation are **not built
-//! yet**: [`run`] leaves their figures out of the report (it never fakes them).
+//! 5. [`passive_validation`]: passive and open-loop runs, I10–I12;
+//! 6. [`design_controller`]: generalized plant, μ-synthesis by D-K iteration, optimal
+//!    Hankel-norm reduction and Tustin discretization, S1–S7;
+//! 7. [`closed_loop_validation`]: the reduced controller on the nonlinear rig, V1–V13.
 
+mod closed_loop;
 mod design;
 mod experiment;
 mod identify;
 mod uncertainty;
 mod validate;
 
+pub use closed_loop::{
+    BandDb, ClosedLoopValidation, Comparison, SATURATION_LEVEL, closed_loop_validation,
+};
 pub use design::{
     Design, DesignOptions, DesignWeights, SynthesisFigures, design_controller, generalized_plant,
     mu_grid, rp_structure,
@@ -41,6 +45,8 @@ pub struct PipelineOptions {
     pub seeds: Seeds,
     /// Length of the identification and validation records \[s\] (TARGETS.md: 300).
     pub seconds: f64,
+    /// The design (weights, reduction tolerance; the sample time is the rig's).
+    pub design: DesignOptions,
 }
 
 impl Default for PipelineOptions {
@@ -49,6 +55,7 @@ impl Default for PipelineOptions {
         PipelineOptions {
             seeds: Seeds::default(),
             seconds: 300.0,
+            design: DesignOptions::default(),
         }
     }
 }
@@ -64,15 +71,20 @@ pub struct PipelineResult {
     pub uncertainty: UncertaintyWeights,
     /// Stage 5: passive / open-loop validation, I10–I12.
     pub validation: PassiveValidation,
+    /// Stage 6: the controller design, S1–S7.
+    pub design: Design,
+    /// Stage 7: the closed loop on the rig, V1–V13.
+    pub closed_loop: ClosedLoopValidation,
     /// `(stage name, seconds)` in the order run.
     pub stage_seconds: Vec<(String, f64)>,
 }
 
-/// Runs stages 1–5 on `rig`; `progress(stage)` is called before each stage starts.
+/// Runs stages 1–7 on `rig`; `progress(stage)` is called before each stage starts.
 ///
 /// # Errors
-/// The first stage error: an invalid duration, a rig or identification failure
-/// (see each stage's `# Errors`).
+/// The first stage error: an invalid duration, a rig, identification or synthesis failure
+/// (see each stage's `# Errors`). A D-K iteration that does not reach μ < 1 is not an
+/// error: its best controller is validated and the figures say so.
 ///
 /// # Example
 /// ```no_run
@@ -125,11 +137,37 @@ pub fn run(
     )?;
     timed("validation", t0);
 
+    progress("synthesis");
+    let t0 = Instant::now();
+    // The controller runs at the rig's sample rate, whatever the options say.
+    let design_opts = DesignOptions {
+        dt: 1.0 / rig.config().sim.fs,
+        ..opts.design.clone()
+    };
+    let design = design_controller(&identified, &uncertainty, &design_opts)?;
+    timed("synthesis", t0);
+
+    progress("closed_loop");
+    let t0 = Instant::now();
+    let closed_loop = closed_loop_validation(
+        rig,
+        opts.seconds,
+        opts.seeds.road,
+        Noise::Seeded(opts.seeds.noise),
+        &design.k_discrete,
+        &design.k_reduced,
+        &identified.fit.model,
+        &validation,
+    )?;
+    timed("closed_loop", t0);
+
     Ok(PipelineResult {
         options: opts.clone(),
         identified,
         uncertainty,
         validation,
+        design,
+        closed_loop,
         stage_seconds,
     })
 }

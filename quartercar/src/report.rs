@@ -4,15 +4,15 @@
 //! to a temporary file in the same folder, then renamed over the old one, so an existing report
 //! is never half-overwritten.
 //!
-//! Figures of stages that are not built (synthesis, reduction, closed-loop validation) are
-//! absent from the JSON, never filled with placeholders.
+//! A figure that could not be computed (NaN, ∞) is absent from the JSON, never filled with a
+//! placeholder.
 
 use std::path::{Path, PathBuf};
 
 use serde_json::{Map, Value, json};
 
 use crate::error::{Error, Result};
-use crate::pipeline::{ModeFigure, PipelineResult, WeightBand};
+use crate::pipeline::{Comparison, ModeFigure, PipelineResult, WeightBand};
 
 /// The shipped acceptance targets (`../shared/quartercar/targets.json` from this crate).
 pub const TARGETS_PATH: &str = concat!(
@@ -101,7 +101,6 @@ pub fn to_json(res: &PipelineResult) -> Value {
             "noise": res.options.seeds.noise,
         },
         "record_seconds": res.options.seconds,
-        "stages_not_built": ["synthesis", "reduction", "closed_loop_validation"],
     });
     let st: Map<String, Value> = res
         .stage_seconds
@@ -180,7 +179,135 @@ pub fn to_json(res: &PipelineResult) -> Value {
             u.weights[i].max_err_db,
         );
     }
+    set_synthesis(&mut doc, res);
+    set_closed_loop(&mut doc, res);
     doc
+}
+
+fn set_synthesis(doc: &mut Value, res: &PipelineResult) {
+    let f = &res.design.figures;
+    set(doc, "synthesis.plant_order", json!(f.plant_order));
+    set_num(doc, "synthesis.mu_iter0", f.mu_iter0);
+    set_num(doc, "synthesis.mu_best", f.mu_best);
+    set(doc, "synthesis.best_iteration", json!(f.best_iteration));
+    set(doc, "synthesis.k_order_full", json!(f.k_order_full));
+    set(doc, "synthesis.k_order_reduced", json!(f.k_order_reduced));
+    set_num(doc, "synthesis.mu_reduced", f.mu_reduced);
+    set_num(
+        doc,
+        "synthesis.mu_reduced_minus_full",
+        f.mu_reduced_minus_full,
+    );
+    set_num(doc, "synthesis.mu_rs", f.mu_rs);
+    set_num(doc, "synthesis.nominal_performance", f.nominal_performance);
+    set(doc, "synthesis.dk_stopped", json!(f.stopped));
+    let hist: Vec<Value> = f
+        .history
+        .iter()
+        .map(|h| {
+            let mut v = json!({
+                "iteration": h.iteration,
+                "d_orders": h.d_orders,
+                "k_order": h.k_order,
+            });
+            set_num(&mut v, "gamma", h.gamma);
+            set_num(&mut v, "mu_peak", h.mu_peak);
+            set_num(&mut v, "mu_lower_peak", h.mu_lower_peak);
+            set_num(
+                &mut v,
+                "mu_peak_hz",
+                h.mu_peak_freq / (2.0 * std::f64::consts::PI),
+            );
+            set_num(&mut v, "d_fitted_bound", h.d_fitted_bound);
+            v
+        })
+        .collect();
+    set(doc, "synthesis.dk_history", Value::Array(hist));
+    let red: Vec<Value> = f
+        .reduction_tried
+        .iter()
+        .map(|(r, mu)| {
+            let mut v = json!({ "order": r, "closed_loop_stable": mu.is_finite() });
+            set_num(&mut v, "mu_peak", *mu);
+            v
+        })
+        .collect();
+    set(doc, "synthesis.reduction_tried", Value::Array(red));
+}
+
+fn set_comparison(doc: &mut Value, path: &str, c: &Comparison) {
+    set_num(
+        doc,
+        &format!("{path}.atten_1_5hz_mean_db"),
+        c.atten_1_5hz.mean,
+    );
+    set_num(
+        doc,
+        &format!("{path}.atten_1_5hz_min_db"),
+        c.atten_1_5hz.min,
+    );
+    set_num(
+        doc,
+        &format!("{path}.atten_body_mean_db"),
+        c.atten_body.mean,
+    );
+    set_num(
+        doc,
+        &format!("{path}.amp_20_50hz_max_db"),
+        c.gain_20_50hz.max,
+    );
+    set_num(
+        doc,
+        &format!("{path}.amp_20_50hz_mean_db"),
+        c.gain_20_50hz.mean,
+    );
+    set_num(
+        doc,
+        &format!("{path}.amp_50_100hz_mean_db"),
+        c.gain_50_100hz.mean,
+    );
+
+    if let Some(f) = c.first_worse_above_2hz_hz {
+        set_num(doc, &format!("{path}.first_worse_above_2hz_hz"), f);
+    }
+}
+
+fn set_closed_loop(doc: &mut Value, res: &PipelineResult) {
+    let v = &res.closed_loop;
+    set_comparison(doc, "validation.vs_open_loop", &v.vs_open_loop);
+    set_comparison(doc, "validation.vs_passive", &v.vs_passive);
+    set_num(doc, "validation.rms_ab.closed_loop", v.rms_closed_loop);
+    set_num(
+        doc,
+        "validation.rms_ab_reduction.vs_open_loop",
+        v.rms_reduction_vs_open_loop,
+    );
+    set_num(
+        doc,
+        "validation.rms_ab_reduction.vs_passive",
+        v.rms_reduction_vs_passive,
+    );
+    set_num(doc, "validation.saturation_fraction", v.saturation_fraction);
+    set_num(
+        doc,
+        "validation.linear_atten_1_5hz_mean_db",
+        v.linear_atten_1_5hz_mean_db,
+    );
+    set_num(
+        doc,
+        "validation.linear_minus_nonlinear_1_5hz_db",
+        v.linear_minus_nonlinear_1_5hz_db,
+    );
+    set_num(
+        doc,
+        "validation.linear_amp_20_100hz_db",
+        v.linear_amp_20_100hz_db,
+    );
+    set(
+        doc,
+        "validation.linear_closed_loop_stable",
+        json!(v.linear_closed_loop_stable),
+    );
 }
 
 /// Reads the targets file (`targets.json` format: `{"targets": [{"id", "key", "min", "max",
@@ -215,7 +342,7 @@ pub fn load_targets(path: impl AsRef<Path>) -> Result<Value> {
 }
 
 /// One row of the comparison: `(id, key, value, min, max, met)`; `value = None` when the
-/// report has no such key (a stage not built).
+/// report has no such key (a figure that could not be computed).
 pub type TargetRow = (
     String,
     String,
@@ -270,10 +397,14 @@ pub fn compare(report: &Value, targets: &Value) -> Vec<TargetRow> {
 pub fn to_markdown(report: &Value, targets: Option<&Value>) -> String {
     let mut s = String::from("# Quarter-car reproduction: report\n\n");
     s.push_str(
-        "Built: identification experiment, MIMO H1, parametric fit, uncertainty weights, \
-         passive / open-loop validation.\n**Not built yet:** μ-synthesis, controller \
-         reduction, closed-loop validation (their figures are absent, not faked).\n\n",
+        "Stages: identification experiment, MIMO H1, parametric fit, uncertainty weights, \
+         passive / open-loop validation, μ-synthesis by D-K iteration, Hankel-norm \
+         reduction, closed-loop validation on the nonlinear rig. A figure that could not be \
+         computed is absent (\"missing\"), never faked.\n\n",
     );
+    if let Some(st) = lookup(report, "synthesis.dk_stopped").and_then(Value::as_str) {
+        s.push_str(&format!("D-K iteration stopped: {st}.\n\n"));
+    }
     if let Some(seed) = report.get("seed") {
         s.push_str(&format!("Seeds: {seed}\n\n"));
     }
@@ -307,7 +438,7 @@ pub fn to_markdown(report: &Value, targets: Option<&Value>) -> String {
                 let (v, r) = match (val, met) {
                     (Some(x), Some(true)) => (format!("{x:.4}"), "met"),
                     (Some(x), _) => (format!("{x:.4}"), "**MISSED**"),
-                    (None, _) => ("–".into(), "not built"),
+                    (None, _) => ("–".into(), "missing"),
                 };
                 let w = what.get(k).copied().unwrap_or("");
                 s.push_str(&format!("| {id} | {w} | `{key}` | {v} | {band} | {r} |\n"));

@@ -1,6 +1,6 @@
 //! Smoke test of the quick pipeline (60 s records): the report has every key of
-//! `targets.json` that the built stages produce, as finite numbers, none of the stages that
-//! are not built, and the H1 block count of a 60 s record (145 blocks belong to 300 s only).
+//! `targets.json` as a finite number, and the H1 block count of a 60 s record (145 blocks
+//! belong to 300 s only).
 
 use robctl_quartercar::pipeline::{PipelineOptions, run};
 use robctl_quartercar::report::{
@@ -24,18 +24,23 @@ fn quick_pipeline_report_is_complete_and_finite() {
 
     let targets = load_targets(TARGETS_PATH).unwrap();
     for (id, key, val, _, _, _) in compare(&doc, &targets) {
-        let built = id.starts_with('I') || id.starts_with('U');
-        if built {
-            let v = val.unwrap_or_else(|| panic!("{id}: key {key} missing"));
-            assert!(v.is_finite(), "{id}: {key} = {v}");
-        } else {
-            assert!(
-                val.is_none(),
-                "{id}: {key} present but its stage is not built"
-            );
-        }
+        let v = val.unwrap_or_else(|| panic!("{id}: key {key} missing"));
+        assert!(v.is_finite(), "{id}: {key} = {v}");
     }
-    for stage in ["experiment", "h1", "fit", "uncertainty", "validation"] {
+    // The returned controller is the best iterate and never worse than D = I.
+    let f = &res.design.figures;
+    assert!(f.mu_best <= f.mu_iter0);
+    assert!(res.design.k_discrete.is_stable().unwrap());
+    let stages = [
+        "experiment",
+        "h1",
+        "fit",
+        "uncertainty",
+        "validation",
+        "synthesis",
+        "closed_loop",
+    ];
+    for stage in stages {
         let s = lookup(&doc, &format!("stage_seconds.{stage}")).and_then(|v| v.as_f64());
         assert!(s.is_some_and(|s| s >= 0.0), "stage_seconds.{stage}");
     }
@@ -57,7 +62,7 @@ fn quick_pipeline_report_is_complete_and_finite() {
     assert!(
         std::fs::read_to_string(dir.join("report.md"))
             .unwrap()
-            .contains("not built")
+            .contains("| S3 |")
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

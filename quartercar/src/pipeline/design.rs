@@ -272,6 +272,12 @@ pub struct DesignOptions {
     pub mu_tolerance: f64,
     /// The largest reduced order tried.
     pub max_reduced_order: usize,
+    /// [`MusynOptions::gamma_backoff`] of the K-steps (default 1.03). The γ-optimal central
+    /// controllers are μ-optimal but ill-conditioned near γ_opt; on the rig they amplified
+    /// a_b by 15–19 dB over 20–50 Hz and raised its RMS on 3 of 7 seeds (backoff 1.0), while
+    /// 1.02–1.05 met every validation band on most seeds at a μ cost of ≤ 0.05 (issue #8
+    /// notes the sweep). μ is reported for the controller actually used.
+    pub gamma_backoff: f64,
 }
 
 impl Default for DesignOptions {
@@ -281,6 +287,7 @@ impl Default for DesignOptions {
             dt: 1e-3,
             mu_tolerance: 0.05,
             max_reduced_order: 20,
+            gamma_backoff: 1.03,
         }
     }
 }
@@ -319,7 +326,10 @@ pub fn design_controller(
     )?;
     let s = rp_structure()?;
     let grid = mu_grid();
-    let dk = musyn(&plant, &s, &MusynOptions::new(grid.clone()))?;
+    let mut mo = MusynOptions::new(grid.clone());
+    mo.gamma_backoff = opts.gamma_backoff;
+
+    let dk = musyn(&plant, &s, &mo)?;
     let mu_full = dk.mu_peak;
     let k_full = dk.k.clone();
 
@@ -347,6 +357,7 @@ pub fn design_controller(
             continue;
         };
         let kr = hk.reduced.sys;
+
         let cl = plant.sys().lft(&kr)?;
         if !cl.is_stable()? {
             tried.push((kr.nx(), f64::INFINITY));

@@ -4,6 +4,14 @@
 //! `r_i(f) = min(4, max_j |H1_ij/G_ij − 1|)`, its running maximum over ±1/12 decade, and a
 //! stable minimum-phase weight fitted to that envelope in log magnitude with a 6× penalty
 //! on under-bounding (order 12 for a_b, 4 for a_w, as the paper).
+//!
+//! The weights are used by the μ analysis on the 240-point grid from 0.05 Hz
+//! ([`super::mu_grid`]), which reaches below the first FFT bin (0.24 Hz) and falls between the
+//! bins at low frequency. Fitted on the bins alone, a 12th-order weight is free to put a
+//! lightly damped pole pair between or below them (seed 41: +55 dB at 0.17 Hz, where no
+//! bin looks), and D-K then chases that spike. So the fit also sees the μ grid's points:
+//! between bins the envelope interpolated linearly in log–log, below the first bin the first
+//! bin's value held (no data says the uncertainty is smaller there).
 
 use num_complex::Complex64;
 use robctl_lti::StateSpace;
@@ -116,6 +124,32 @@ fn band(sys: &StateSpace, fs: f64) -> Result<Option<WeightBand>> {
     }))
 }
 
+/// The fit's points: the bins `w` (values `m`) and the points of `grid` from its start up to
+/// the last bin that are not bins, valued by log–log interpolation of `m` (held at `m[0]`
+/// below the first bin). `w` increasing and positive; `m` positive.
+fn with_grid_points(w: &[f64], m: &[f64], grid: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let (Some(&w0), Some(&wl)) = (w.first(), w.last()) else {
+        return (w.to_vec(), m.to_vec());
+    };
+    let mut pts: Vec<(f64, f64)> = w.iter().copied().zip(m.iter().copied()).collect();
+    for &g in grid.iter().filter(|&&g| g <= wl) {
+        let k = w.partition_point(|&x| x < g);
+        if w.get(k) == Some(&g) {
+            continue;
+        }
+        let v = if g < w0 {
+            m[0]
+        } else {
+            let (a, b) = (k - 1, k);
+            let t = (g / w[a]).ln() / (w[b] / w[a]).ln();
+            (m[a].ln() + t * (m[b].ln() - m[a].ln())).exp()
+        };
+        pts.push((g, v));
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts.into_iter().unzip()
+}
+
 /// Fits the output-uncertainty weights of `a_b` and `a_w` to the H1 estimate and model of
 /// `id`, and computes U1–U4.
 ///
@@ -154,7 +188,8 @@ pub fn output_uncertainty(id: &Identified) -> Result<UncertaintyWeights> {
         opt.mode = MagFitMode::Penalized { penalty: PENALTY };
         // The envelope can touch 0 only for a perfect model; floor it far below any weight.
         let m: Vec<f64> = e.iter().map(|&x| x.max(1e-6)).collect();
-        fits.push(fit_magnitude(&w, &m, &opt)?);
+        let (wf, mf) = with_grid_points(&w, &m, &super::mu_grid());
+        fits.push(fit_magnitude(&wf, &mf, &opt)?);
         env.push(e);
     }
     let fs = est.freqs_hz.get(1).map_or(1000.0, |f1| {
@@ -184,4 +219,21 @@ pub fn output_uncertainty(id: &Identified) -> Result<UncertaintyWeights> {
         weights: [w_b, w_w],
         figures,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_points_are_interpolated_in_log_log_and_held_below() {
+        let w = [1.0, 4.0, 16.0];
+        let m = [2.0, 8.0, 8.0];
+        let (wf, mf) = with_grid_points(&w, &m, &[0.5, 2.0, 4.0, 20.0]);
+        // 20 is above the last bin; 4 is a bin; 0.5 is held; 2 is halfway in log from 1 to 4.
+        assert_eq!(wf, vec![0.5, 1.0, 2.0, 4.0, 16.0]);
+        assert_eq!(mf[0], 2.0);
+        assert!((mf[2] - 4.0).abs() < 1e-12);
+        assert_eq!((mf[1], mf[3], mf[4]), (2.0, 8.0, 8.0));
+    }
 }

@@ -35,7 +35,7 @@ fn rms(v: &[f64]) -> f64 {
     (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
-fn road_to_ab(rec: &RigRecord) -> Result<FrfEstimate> {
+pub(crate) fn road_to_ab(rec: &RigRecord) -> Result<FrfEstimate> {
     let mut s = FrfSettings::new(rec.fs, BLOCK_LEN);
     s.band_hz = Some((0.2, 100.0));
     Ok(h1(&[&rec.x_a_measured[..]], &[&rec.a_b[..]], &s)?)
