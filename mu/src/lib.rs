@@ -18,3 +18,4 @@ pub use num_complex::Complex64;
 pub use structure::{Block, BlockStructure};
 pub use sweep::{MuSweep, mu_sweep, mu_sweep_frd};
 pub use upper::{MuUpper, mu_upper};
+pub use mussv::{MussvOptions, mussv_with};

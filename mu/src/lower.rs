@@ -21,8 +21,9 @@ use nalgebra::{DMatrix, DVector, SVD, Schur};
 use num_complex::Complex64;
 
 use crate::structure::{Block, BlockStructure};
-use crate::upper::sigma_max;
 use crate::{Error, Result};
+
+pub(crate) mod power;
 
 /// A certified lower bound of μ.
 #[derive(Debug, Clone)]
@@ -32,8 +33,10 @@ pub struct MuLower {
     /// The destabilizing perturbation (Σrᵢ × Σcᵢ, in the structure); zero, with `value` 0 and
     /// `det_check` 1, when no start gave MQ a nonzero eigenvalue (e.g. M = 0).
     pub delta: DMatrix<Complex64>,
-    /// σ_min(I − MΔ) / (1 + σ̄(M)σ̄(Δ)): relative distance of I − MΔ from singularity
-    /// (≈ ε for a certificate).
+    /// Relative distance of I − MΔ from singularity (≈ ε for a certificate): an upper bound
+    /// of σ_min(I − MΔ)/(1 + σ̄(M)σ̄(Δ)), namely ‖(I − MΔ)x‖/(1 + c·σ̄(Δ)) at the computed unit
+    /// null vector x, with c ≤ σ̄(M) the largest column norm of M (a smaller c only makes the
+    /// check larger). There is an E with ‖E‖ = ‖(I − MΔ)x‖ making I − MΔ − E singular.
     pub det_check: f64,
     /// |det(I − MΔ)|.
     pub det_abs: f64,
@@ -128,7 +131,7 @@ fn power(
     m: &DMatrix<Complex64>,
     q0: DMatrix<Complex64>,
     target: f64,
-) -> Option<(f64, DMatrix<Complex64>, Complex64)> {
+) -> Option<(f64, DMatrix<Complex64>, Complex64, DVector<Complex64>)> {
     let mut q = q0;
     let (mut lam, mut x, mut y) = dominant(&(m * &q))?;
     for _ in 0..200 {
@@ -165,7 +168,7 @@ fn power(
             break;
         }
     }
-    Some((lam.norm(), q, lam))
+    Some((lam.norm(), q, lam, x))
 }
 
 /// Splitmix64: a tiny deterministic generator for the restart phases.
@@ -211,7 +214,7 @@ pub(crate) fn lower_with_start(
         });
         starts.push(align(s, &x, &g, c(1.0), &DMatrix::zeros(qn, p)));
     }
-    let mut best: Option<(f64, DMatrix<Complex64>, Complex64)> = None;
+    let mut best: Option<(f64, DMatrix<Complex64>, Complex64, DVector<Complex64>)> = None;
     for q0 in starts {
         if let Some(r) = power(s, m, q0, target) {
             if best.as_ref().is_none_or(|b| r.0 > b.0) {
@@ -223,37 +226,106 @@ pub(crate) fn lower_with_start(
             break;
         }
     }
-    let (rho, q, lam) = best.ok_or_else(|| Error::Argument {
+    let (rho, q, lam, x) = best.ok_or_else(|| Error::Argument {
         what: "M".into(),
         why: "eigenvalue computation failed in the lower-bound iteration".into(),
     })?;
     if rho <= 0.0 {
-        // MQ nilpotent for every start tried (e.g. M = 0): the trivial bound μ ≥ 0.
-        return Ok(MuLower {
-            value: 0.0,
-            delta: DMatrix::zeros(qn, p),
-            // Δ = 0 certifies nothing: I − MΔ = I (det_check 1 says so).
-            det_check: 1.0,
-            det_abs: 1.0,
-        });
+        return Ok(trivial(p, qn));
     }
-    let delta = q / lam;
-    certify(m, delta)
+    Ok(certify(s, m, &q, lam, &x).unwrap_or_else(|| trivial(p, qn)))
 }
 
-/// Evaluates the lower-bound certificate of a given Δ.
-fn certify(m: &DMatrix<Complex64>, delta: DMatrix<Complex64>) -> Result<MuLower> {
+/// The trivial bound μ ≥ 0 with Δ = 0, used when MQ is nilpotent for every start tried
+/// (e.g. M = 0): Δ = 0 certifies nothing, I − MΔ = I (det_check 1 says so).
+pub(crate) fn trivial(p: usize, q: usize) -> MuLower {
+    MuLower {
+        value: 0.0,
+        delta: DMatrix::zeros(q, p),
+        det_check: 1.0,
+        det_abs: 1.0,
+    }
+}
+
+/// σ̄ of a small matrix from the largest eigenvalue of its Gram matrix (the largest singular
+/// value is well conditioned: relative error ~ε).
+pub(crate) fn sigma_max(x: &DMatrix<Complex64>) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    let g = if x.nrows() < x.ncols() {
+        x * x.adjoint()
+    } else {
+        x.adjoint() * x
+    };
+    if !g.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
+        return f64::INFINITY;
+    }
+    g.symmetric_eigenvalues().max().max(0.0).sqrt()
+}
+
+/// σ̄(Δ) of a block-diagonal Δ: the largest σ̄ of its blocks.
+fn sigma_max_blocks(s: &BlockStructure, delta: &DMatrix<Complex64>) -> f64 {
+    (0..s.len())
+        .map(|i| {
+            let (rr, cc) = (s.rows_of(i), s.cols_of(i));
+            sigma_max(&delta.view((cc.start, rr.start), (cc.len(), rr.len())).into_owned())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The certificate of a point Q in the ball: polishes the eigenpair (λ, x) of MQ near the
+/// estimate by inverse iteration (shifted by a relative 1e-10 so the shifted matrix stays
+/// invertible), sets Δ = Q/λ and evaluates σ̄(Δ), ‖(I − MΔ)x‖ and |det(I − MΔ)|.
+pub(crate) fn certify(
+    s: &BlockStructure,
+    m: &DMatrix<Complex64>,
+    q: &DMatrix<Complex64>,
+    lam0: Complex64,
+    x0: &DVector<Complex64>,
+) -> Option<MuLower> {
     let n = m.nrows();
-    let sd = sigma_max(&delta);
-    let imd = DMatrix::<Complex64>::identity(n, n) - m * &delta;
-    let smin = SVD::try_new(imd.clone(), false, false, 1e-15, 0)
-        .map(|s| s.singular_values.min())
-        .unwrap_or(f64::NAN);
-    let det_abs = imd.determinant().norm();
-    Ok(MuLower {
+    let a = m * q;
+    let mut lam = lam0;
+    let mut x = x0.clone();
+    let nx = x.norm();
+    if nx <= 0.0 || lam.norm() <= 0.0 {
+        return None;
+    }
+    x /= c(nx);
+    let eye = DMatrix::<Complex64>::identity(n, n);
+    for _ in 0..3 {
+        let shift = lam * Complex64::new(1.0 + 1e-10, 1e-10);
+        let Some(y) = (&a - &eye * shift).lu().solve(&x) else {
+            break;
+        };
+        let ny = y.norm();
+        if !(ny.is_finite() && ny > 0.0) {
+            break;
+        }
+        x = y / c(ny);
+        // Rayleigh quotient of the (non-normal) MQ at x.
+        let ax = &a * &x;
+        let l = x.dotc(&ax);
+        if l.norm() <= 0.0 || !l.re.is_finite() || !l.im.is_finite() {
+            break;
+        }
+        lam = l;
+    }
+    let delta = q / lam;
+    let sd = sigma_max_blocks(s, &delta);
+    if !(sd.is_finite() && sd > 0.0) {
+        return None;
+    }
+    let imd = &eye - m * &delta;
+    let res = (&imd * &x).norm();
+    let mcol = (0..m.ncols())
+        .map(|j| m.column(j).norm())
+        .fold(0.0, f64::max);
+    Some(MuLower {
         value: 1.0 / sd,
-        det_check: smin / (1.0 + sigma_max(m) * sd),
-        det_abs,
+        det_check: res / (1.0 + mcol * sd),
+        det_abs: imd.determinant().norm(),
         delta,
     })
 }
@@ -288,5 +360,66 @@ pub fn mu_lower(
                 .into(),
         });
     }
-    lower_with_start(structure, m, m, restarts, f64::INFINITY)
+    let mh = m.adjoint();
+    let mut best: Option<MuLower> = None;
+    for b0 in power_starts(m, &mh, restarts) {
+        let cand = power::power_vectors(structure, m, &mh, &b0, POWER_ITERS, POWER_TOL)
+            .and_then(|pt| from_power(structure, m, &pt));
+        if let Some(l) = cand {
+            if best.as_ref().is_none_or(|b| l.value > b.value) {
+                best = Some(l);
+            }
+        }
+    }
+    let slow = lower_with_start(structure, m, m, restarts, f64::INFINITY)?;
+    Ok(match best {
+        Some(b) if b.value >= slow.value => b,
+        _ => slow,
+    })
+}
+
+/// Step cap of the vector power iteration: it converges linearly, and a start that has not
+/// settled in this many steps is cycling (Packard–Doyle §9.2 note this); restarts cover it.
+pub(crate) const POWER_ITERS: usize = 400;
+/// Convergence of the unit vectors: an eigenvalue error ~ tol² for the polished certificate
+/// and a D read off the vectors accurate to ~tol.
+pub(crate) const POWER_TOL: f64 = 1e-11;
+
+/// The certificate of a converged vector power iteration (`power::power_vectors`): Q from
+/// the aligned vectors, the eigenvalue of MQ polished from β and a.
+pub(crate) fn from_power(
+    s: &BlockStructure,
+    m: &DMatrix<Complex64>,
+    pt: &power::PowerPoint,
+) -> Option<MuLower> {
+    let q = power::q_of(s, pt);
+    certify(s, m, &q, c(pt.beta), &pt.a)
+}
+
+/// Start vectors b₀ ∈ ℂ^q for the vector power iteration: an approximate top right singular
+/// vector of M (a few power steps on MᴴM from a fixed vector), then `restarts` seeded random
+/// phase vectors.
+pub(crate) fn power_starts(
+    m: &DMatrix<Complex64>,
+    mh: &DMatrix<Complex64>,
+    restarts: usize,
+) -> Vec<DVector<Complex64>> {
+    let q = m.ncols();
+    let mut v = DVector::from_fn(q, |i, _| Complex64::new(1.0, 0.1 * i as f64));
+    for _ in 0..8 {
+        let y = mh * (m * &v);
+        let n = y.norm();
+        if !(n.is_finite() && n > 0.0) {
+            break;
+        }
+        v = y / c(n);
+    }
+    let mut out = vec![v];
+    let mut state = 0x5EED_u64;
+    for _ in 0..restarts {
+        out.push(DVector::from_fn(q, |_, _| {
+            Complex64::from_polar(1.0, std::f64::consts::TAU * splitmix(&mut state))
+        }));
+    }
+    out
 }

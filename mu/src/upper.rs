@@ -25,6 +25,7 @@
 use nalgebra::{DMatrix, DVector, SVD, SymmetricEigen};
 use num_complex::Complex64;
 
+use crate::lower::sigma_max;
 use crate::structure::{Block, BlockStructure};
 use crate::{Error, Result};
 
@@ -52,6 +53,12 @@ struct Scaling {
     a: Vec<DMatrix<Complex64>>,
 }
 
+/// True for a block whose scaling is a matrix Aᵢ (a repeated scalar of size ≥ 2); the others
+/// (full blocks, 1×1 scalars) carry one log dᵢ.
+fn is_mat(b: &Block) -> bool {
+    b.is_repeated() && b.shape().0 > 1
+}
+
 fn c(re: f64) -> Complex64 {
     Complex64::new(re, 0.0)
 }
@@ -61,12 +68,9 @@ impl Scaling {
         let a = s
             .blocks()
             .iter()
-            .map(|b| match b {
-                Block::Full { .. } => DMatrix::zeros(0, 0),
-                _ => {
-                    let k = b.shape().0;
-                    DMatrix::identity(k, k)
-                }
+            .map(|b| {
+                let k = if is_mat(b) { b.shape().0 } else { 0 };
+                DMatrix::identity(k, k)
             })
             .collect();
         Self {
@@ -78,17 +82,14 @@ impl Scaling {
     fn nparams(s: &BlockStructure) -> usize {
         s.blocks()
             .iter()
-            .map(|b| match b {
-                Block::Full { .. } => 1,
-                _ => 2 * b.shape().0 * b.shape().0,
-            })
+            .map(|b| if is_mat(b) { 2 * b.shape().0 * b.shape().0 } else { 1 })
             .sum()
     }
 
     fn to_vec(&self, s: &BlockStructure) -> DVector<f64> {
         let mut v = Vec::with_capacity(Self::nparams(s));
         for (i, b) in s.blocks().iter().enumerate() {
-            if b.is_repeated() {
+            if is_mat(b) {
                 for z in self.a[i].iter() {
                     v.push(z.re);
                     v.push(z.im);
@@ -104,7 +105,7 @@ impl Scaling {
         let mut out = Self::identity(s);
         let mut p = 0;
         for (i, b) in s.blocks().iter().enumerate() {
-            if b.is_repeated() {
+            if is_mat(b) {
                 for z in out.a[i].iter_mut() {
                     *z = Complex64::new(v[p], v[p + 1]);
                     p += 2;
@@ -122,7 +123,7 @@ impl Scaling {
         let mut x = m.clone();
         for (i, b) in s.blocks().iter().enumerate() {
             let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-            if b.is_repeated() {
+            if is_mat(b) {
                 let a = &self.a[i];
                 let ainv = a.clone().try_inverse()?;
                 let rows = a * x.rows(rr.start, rr.len());
@@ -149,7 +150,7 @@ impl Scaling {
         let mut dr = DMatrix::zeros(q, q);
         for (i, b) in s.blocks().iter().enumerate() {
             let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-            if b.is_repeated() {
+            if is_mat(b) {
                 let h = hermitian_sqrt(&(self.a[i].adjoint() * &self.a[i]));
                 dl.view_mut((rr.start, rr.start), (rr.len(), rr.len()))
                     .copy_from(&h);
@@ -181,13 +182,6 @@ fn hermitian_sqrt(h: &DMatrix<Complex64>) -> DMatrix<Complex64> {
     }
 }
 
-/// Largest singular value (∞ if the SVD fails, which only happens for non-finite input).
-pub(crate) fn sigma_max(x: &DMatrix<Complex64>) -> f64 {
-    SVD::try_new(x.clone(), false, false, SVD_EPS, MAX_SWEEPS)
-        .map(|s| s.singular_values.max())
-        .unwrap_or(f64::INFINITY)
-}
-
 /// F_t and its gradient; also returns σ̄ at the point.
 fn surrogate(
     s: &BlockStructure,
@@ -213,7 +207,7 @@ fn surrogate(
     let mut p = 0;
     for (i, b) in s.blocks().iter().enumerate() {
         let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-        if b.is_repeated() {
+        if is_mat(b) {
             let k = rr.len();
             // W = Σ w_j (u_j u_jᴴ − v_j v_jᴴ) restricted to the block.
             let mut wm = DMatrix::<Complex64>::zeros(k, k);
@@ -280,7 +274,7 @@ fn osborne(s: &BlockStructure, m: &DMatrix<Complex64>, sc: &mut Scaling) {
                 // Gauss–Seidel would re-evaluate X; Jacobi on the current X is enough here.
                 let step = 0.25 * (cn / rn).ln();
                 moved = moved.max(step.abs());
-                if s.blocks()[i].is_repeated() {
+                if is_mat(&s.blocks()[i]) {
                     sc.a[i] *= c(step.exp());
                 } else {
                     sc.logd[i] += step;
@@ -389,7 +383,32 @@ fn bfgs(
 /// Reference: module documentation (Doyle 1982; Packard & Doyle 1993; Fan, Tits & Doyle 1991).
 pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<MuUpper> {
     structure.check(m)?;
-    let s = structure;
+    upper_from(m, structure, None)
+}
+
+/// True if every block's scaling is a scalar dᵢ·I (full blocks and 1×1 repeated scalars).
+pub(crate) fn scalar_scalings(s: &BlockStructure) -> bool {
+    s.blocks()
+        .iter()
+        .all(|b| !b.is_repeated() || b.shape().0 == 1)
+}
+
+/// The D-scaled bound at scalar scalings `d` (one per block; [`scalar_scalings`] must hold).
+pub(crate) fn upper_at(m: &DMatrix<Complex64>, s: &BlockStructure, d: &[f64]) -> Option<MuUpper> {
+    let sc = Scaling {
+        logd: d.iter().map(|x| x.ln()).collect(),
+        a: vec![DMatrix::zeros(0, 0); s.len()],
+    };
+    finish(m, s, &sc).ok()
+}
+
+/// The optimizer of [`mu_upper`], started from the better of Osborne balancing and `init`
+/// (scalar scalings, one per block, e.g. read off a power-iteration point).
+pub(crate) fn upper_from(
+    m: &DMatrix<Complex64>,
+    s: &BlockStructure,
+    init: Option<&[f64]>,
+) -> Result<MuUpper> {
     let mut sc = Scaling::identity(s);
     // Single full block: μ = σ̄(M), D = I. Single repeated scalar: μ = ρ(M), reached by the
     // eigenvector scaling D = V⁻¹ (D M D⁻¹ = Λ) when M is diagonalizable.
@@ -409,11 +428,24 @@ pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<Mu
         }
     } else if s.len() > 1 {
         osborne(s, m, &mut sc);
+        let eval = |sc: &Scaling| {
+            sc.apply(s, m)
+                .map(|x| sigma_max(&x))
+                .unwrap_or(f64::INFINITY)
+        };
+        let mut s0 = eval(&sc);
+        if let Some(d) = init.filter(|d| d.len() == s.len() && scalar_scalings(s)) {
+            let cand = Scaling {
+                logd: d.iter().map(|x| x.ln()).collect(),
+                a: sc.a.clone(),
+            };
+            let s1 = eval(&cand);
+            if s1 < s0 {
+                sc = cand;
+                s0 = s1;
+            }
+        }
         let mut v = sc.to_vec(s);
-        let s0 = sc
-            .apply(s, m)
-            .map(|x| sigma_max(&x))
-            .unwrap_or(f64::INFINITY);
         let mut best = (s0, v.clone());
         let np = v.len();
         let iters = 20 + 10 * np;
@@ -422,7 +454,11 @@ pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<Mu
         }
         sc = Scaling::from_vec(s, &best.1);
     }
-    // Normalize the scaling: the last block's scalar level 1.
+    finish(m, s, &sc)
+}
+
+/// Normalizes the scaling (last block's level 1) and evaluates σ̄(D M D_r⁻¹) at it.
+fn finish(m: &DMatrix<Complex64>, s: &BlockStructure, sc: &Scaling) -> Result<MuUpper> {
     let (dl, dr) = sc.matrices(s);
     let (dl, dr) = normalize(dl, dr);
     let dri = dr.clone().try_inverse().ok_or_else(|| Error::Argument {
