@@ -19,3 +19,4 @@ pub use structure::{Block, BlockStructure};
 pub use sweep::{MuSweep, mu_sweep, mu_sweep_frd};
 pub use upper::{MuUpper, mu_upper};
 pub use mussv::{MussvOptions, mussv_with};
+pub use sweep::MuPeak;

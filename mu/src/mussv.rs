@@ -14,9 +14,9 @@ use crate::lower::{
     MuLower, POWER_ITERS, POWER_TOL, from_power, lower_with_start, power, power_starts, trivial,
 };
 use crate::structure::BlockStructure;
+use crate::upper::{MuUpper, scalar_scalings, upper_at, upper_from};
 #[cfg(doc)]
 use crate::upper::mu_upper;
-use crate::upper::{MuUpper, scalar_scalings, upper_at, upper_from};
 
 /// Upper and lower bounds of μ with their certificates.
 #[derive(Debug, Clone)]
@@ -29,6 +29,8 @@ pub struct MuBounds {
     pub d: DMatrix<Complex64>,
     /// Right D scaling (= `d` for square blocks).
     pub d_right: DMatrix<Complex64>,
+    /// G scaling of the mixed upper bound (see [`MuUpper::g`]); `None` for complex structures.
+    pub g: Option<DMatrix<Complex64>>,
     /// The destabilizing Δ of the lower bound (None for structures with real blocks).
     pub delta: Option<DMatrix<Complex64>>,
     /// σ_min(I − MΔ)/(1 + σ̄(M)σ̄(Δ)) (NaN without Δ).
@@ -61,9 +63,8 @@ const MET: f64 = 1e-9;
 
 /// Both μ bounds of `m` for `structure`.
 ///
-/// With repeated real blocks, they are treated as complex for the upper bound (valid, maybe
-/// conservative: no G-scaling) and no lower bound is computed (`lower = 0`, `delta = None`,
-/// `det_check = NaN`).
+/// With repeated real blocks the upper bound is the mixed D,G bound ([`mu_upper`]) and no
+/// lower bound is computed (`lower = 0`, `delta = None`, `det_check = NaN`).
 ///
 /// # Errors
 /// As [`mu_upper`]: `m` must fit the structure and be finite.
@@ -120,12 +121,18 @@ pub fn mussv_with(
     structure.check(m)?;
     let s = structure;
     if s.has_real() {
-        let MuUpper { value, d, d_right } = upper_from(m, s, None)?;
+        let MuUpper {
+            value,
+            d,
+            d_right,
+            g,
+        } = upper_from(m, s, None)?;
         return Ok(MuBounds {
             upper: value,
             lower: 0.0,
             d,
             d_right,
+            g,
             delta: None,
             det_check: f64::NAN,
         });
@@ -194,6 +201,7 @@ pub fn mussv_with(
         lower: lower.value,
         d: upper.d,
         d_right: upper.d_right,
+        g: None,
         delta: Some(lower.delta),
         det_check: lower.det_check,
     })

@@ -1,14 +1,36 @@
 //! μ bounds over frequency: [`mussv`] at every point of an [`Frd`] (or of a [`StateSpace`]'s
 //! frequency response), in parallel over frequencies with rayon.
 //!
-//! Reference: as [`crate::mussv()`]; the grid peak only (no refinement between grid points yet).
+//! Reference: as [`crate::mussv()`]. The grid is cut into contiguous chunks evaluated in
+//! parallel; inside a chunk each frequency is warm-started from the previous one
+//! ([`MussvOptions::warm_start`]: its scaling seeds the power iteration), which is what makes
+//! a dense grid cheap. For a [`StateSpace`], the grid peak of the upper bound is refined by a
+//! golden-section search on log ω between its grid neighbours (the bound is continuous in ω;
+//! the search finds the local maximum inside that bracket, not a global one).
 
+use num_complex::Complex64;
 use rayon::prelude::*;
 use robctl_lti::{Frd, StateSpace};
 
 use crate::Result;
-use crate::mussv::{MuBounds, mussv};
+use crate::mussv::{MuBounds, MussvOptions, mussv_with};
 use crate::structure::BlockStructure;
+
+/// Frequencies per parallel chunk: long enough for warm starts to pay, short enough to spread
+/// over the threads.
+const CHUNK: usize = 32;
+/// Golden-section steps of the peak refinement: the bracket shrinks by 0.618 per step, so 30
+/// steps take a one-decade bracket to ~1e-6 relative in ω.
+const REFINE_STEPS: usize = 30;
+
+/// A peak located between grid points.
+#[derive(Debug, Clone)]
+pub struct MuPeak {
+    /// Frequency (rad/s) of the refined peak.
+    pub freq: f64,
+    /// The bounds at `freq`.
+    pub bounds: MuBounds,
+}
 
 /// μ bounds at each frequency of a grid and the grid peak of the upper bound.
 #[derive(Debug, Clone)]
@@ -19,6 +41,10 @@ pub struct MuSweep {
     pub bounds: Vec<MuBounds>,
     /// Index of the largest upper bound on the grid.
     pub peak_index: usize,
+    /// The peak refined between the grid neighbours of `peak_index` ([`mu_sweep`] only; `None`
+    /// for an [`Frd`], which has no values between its points, or when the peak sits at a
+    /// grid end). Its upper bound is ≥ the grid peak's.
+    pub refined: Option<MuPeak>,
 }
 
 impl MuSweep {
@@ -69,6 +95,31 @@ impl MuSweep {
     pub fn peak_freq(&self) -> f64 {
         self.freqs[self.peak_index]
     }
+
+    /// The best known peak of the upper bound: (frequency, upper) of [`MuSweep::refined`] if
+    /// present, else of the grid peak.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::dmatrix;
+    /// use robctl_mu::{mu_sweep, BlockStructure};
+    /// // A lightly damped resonance at 1 rad/s, missed by a coarse grid.
+    /// let g = robctl_lti::StateSpace::new(dmatrix![0.0, 1.0; -1.0, -0.02], dmatrix![0.0; 1.0],
+    ///                                     dmatrix![1.0, 0.0], dmatrix![0.0])?;
+    /// let sw = mu_sweep(&g, &[0.5, 0.9, 1.3, 2.0], &BlockStructure::from_blk(&[[1, 1]])?)?;
+    /// let (w, mu) = sw.peak();
+    /// // |G(jω)| peaks at ω = sqrt(1 − 2ζ²) with ζ = 0.01, value 1/(2ζ sqrt(1 − ζ²)).
+    /// assert!((w - (1.0f64 - 2e-4).sqrt()).abs() < 1e-5);
+    /// assert!((mu - 1.0 / (0.02 * (1.0f64 - 1e-4).sqrt())).abs() < 1e-6 * mu);
+    /// assert!(mu > sw.peak_upper());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn peak(&self) -> (f64, f64) {
+        match &self.refined {
+            Some(p) => (p.freq, p.bounds.upper),
+            None => (self.peak_freq(), self.peak_upper()),
+        }
+    }
 }
 
 /// μ bounds of a frequency response at every frequency (parallel over frequencies).
@@ -101,11 +152,22 @@ pub fn mu_sweep_frd(frd: &Frd, structure: &BlockStructure) -> Result<MuSweep> {
             why: "no frequencies".into(),
         });
     }
-    let bounds = frd
+    let chunks = frd
         .responses()
-        .par_iter()
-        .map(|m| mussv(m, structure))
+        .par_chunks(CHUNK)
+        .map(|ms| {
+            let mut out: Vec<MuBounds> = Vec::with_capacity(ms.len());
+            for m in ms {
+                let opts = MussvOptions {
+                    warm_start: out.last(),
+                    ..Default::default()
+                };
+                out.push(mussv_with(m, structure, &opts)?);
+            }
+            Ok(out)
+        })
         .collect::<Result<Vec<_>>>()?;
+    let bounds: Vec<MuBounds> = chunks.into_iter().flatten().collect();
     let peak_index = (0..bounds.len())
         .max_by(|&a, &b| bounds[a].upper.total_cmp(&bounds[b].upper))
         .unwrap_or(0);
@@ -113,6 +175,7 @@ pub fn mu_sweep_frd(frd: &Frd, structure: &BlockStructure) -> Result<MuSweep> {
         freqs: frd.freqs().to_vec(),
         bounds,
         peak_index,
+        refined: None,
     })
 }
 
@@ -135,5 +198,75 @@ pub fn mu_sweep_frd(frd: &Frd, structure: &BlockStructure) -> Result<MuSweep> {
 /// ```
 pub fn mu_sweep(sys: &StateSpace, w: &[f64], structure: &BlockStructure) -> Result<MuSweep> {
     let frd = sys.freqresp(w)?;
-    mu_sweep_frd(&frd, structure)
+    let mut sw = mu_sweep_frd(&frd, structure)?;
+    sw.refined = refine_peak(sys, &sw, structure)?;
+    Ok(sw)
+}
+
+/// Golden-section search for the largest upper bound between the grid neighbours of the
+/// peak (on log ω when both are positive, else on ω). None when the peak is at a grid end.
+fn refine_peak(sys: &StateSpace, sw: &MuSweep, s: &BlockStructure) -> Result<Option<MuPeak>> {
+    let k = sw.peak_index;
+    if k == 0 || k + 1 >= sw.freqs.len() {
+        return Ok(None);
+    }
+    let (lo, hi) = (sw.freqs[k - 1], sw.freqs[k + 1]);
+    let log = lo > 0.0 && hi > lo;
+    let (to, from): (fn(f64) -> f64, fn(f64) -> f64) = if log {
+        (f64::ln, f64::exp)
+    } else {
+        (|x| x, |x| x)
+    };
+    let warm = &sw.bounds[k];
+    let eval = |x: f64| -> Result<(f64, MuBounds)> {
+        let w = from(x);
+        let s_of = match sys.time() {
+            robctl_lti::TimeBase::Discrete { dt } => Complex64::from_polar(1.0, w * dt),
+            _ => Complex64::new(0.0, w),
+        };
+        let m = sys.evalfr(s_of)?;
+        let opts = MussvOptions {
+            warm_start: Some(warm),
+            ..Default::default()
+        };
+        Ok((w, mussv_with(&m, s, &opts)?))
+    };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (to(lo), to(hi));
+    let mut best = MuPeak {
+        freq: sw.freqs[k],
+        bounds: sw.bounds[k].clone(),
+    };
+    let mut x1 = b - g * (b - a);
+    let mut x2 = a + g * (b - a);
+    let (mut f1, mut f2) = (eval(x1)?, eval(x2)?);
+    for _ in 0..REFINE_STEPS {
+        for (w, bd) in [&f1, &f2] {
+            if bd.upper > best.bounds.upper {
+                best = MuPeak {
+                    freq: *w,
+                    bounds: bd.clone(),
+                };
+            }
+        }
+        if f1.1.upper >= f2.1.upper {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = eval(x1)?;
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = eval(x2)?;
+        }
+    }
+    for (w, bd) in [f1, f2] {
+        if bd.upper > best.bounds.upper {
+            best = MuPeak { freq: w, bounds: bd };
+        }
+    }
+    Ok(Some(best))
 }

@@ -42,7 +42,14 @@ pub struct MuUpper {
     pub d: DMatrix<Complex64>,
     /// The right scaling (acting on M's columns); equal to `d` when every block is square.
     pub d_right: DMatrix<Complex64>,
+    /// The G scaling of the mixed bound (structures with repeated real blocks, M square):
+    /// Hermitian, nonzero only on the real blocks, in the scaled coordinates, so that
+    /// `value² = max(0, λ_max(XᴴX + j(G X − Xᴴ G)))` with X = d · M · d_right⁻¹. `None` for
+    /// complex structures (and for real blocks treated as complex, see [`mu_upper`]).
+    pub g: Option<DMatrix<Complex64>>,
 }
+
+mod mixed;
 
 /// Block diagonal scalings being optimized.
 #[derive(Clone)]
@@ -358,8 +365,9 @@ fn bfgs(
 
 /// The D-scaled upper bound μ_Δ(M) ≤ σ̄(D M D⁻¹), minimized over D commuting with Δ.
 ///
-/// Repeated real blocks are treated as repeated complex ones (no G-scaling yet): the value is
-/// still an upper bound for the real structure, but may be conservative.
+/// With repeated real blocks (and all blocks square) the bound is the mixed D,G bound of
+/// Fan–Tits–Doyle ([`MuUpper::g`] holds G; module `upper::mixed`); with a non-square full
+/// block next to real ones, the real blocks are treated as complex (valid, maybe conservative).
 ///
 /// # Errors
 /// [`Error::Dimension`] or [`Error::Argument`] if `m` does not fit `structure` or is not
@@ -409,6 +417,9 @@ pub(crate) fn upper_from(
     s: &BlockStructure,
     init: Option<&[f64]>,
 ) -> Result<MuUpper> {
+    if s.has_real() && s.blocks().iter().all(|b| b.shape().0 == b.shape().1) {
+        return mixed::mixed_upper(m, s);
+    }
     let mut sc = Scaling::identity(s);
     // Single full block: μ = σ̄(M), D = I. Single repeated scalar: μ = ρ(M), reached by the
     // eigenvector scaling D = V⁻¹ (D M D⁻¹ = Λ) when M is diagonalizable.
@@ -470,6 +481,7 @@ fn finish(m: &DMatrix<Complex64>, s: &BlockStructure, sc: &Scaling) -> Result<Mu
         value,
         d: dl,
         d_right: dr,
+        g: None,
     })
 }
 

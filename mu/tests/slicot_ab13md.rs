@@ -2,8 +2,8 @@
 //!
 //! AB13MD's conventions: NBLOCK(i) is the size of block i, ITYPE(i) = 1 a real block (a real
 //! scalar, repeated NBLOCK(i) times), ITYPE(i) = 2 a full complex NBLOCK(i)×NBLOCK(i) block.
-//! AB13MD computes the mixed upper bound with D- and G-scalings; this crate has no G-scaling
-//! yet and treats real blocks as complex, so its bound can only be ≥ AB13MD's.
+//! AB13MD computes the mixed upper bound with D- and G-scalings, as `mu_upper` does for
+//! structures with real blocks.
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
@@ -66,26 +66,33 @@ fn read() -> (DMatrix<Complex64>, BlockStructure, BlockStructure, f64) {
     (z, mk(false), mk(true), bound)
 }
 
-/// Complex-only structures give a valid upper bound for the mixed problem: it must not be
-/// below AB13MD's mixed bound (which is ≤ the complex D bound) by more than its printed digits.
+/// The complex-only D bound is an upper bound of the mixed one (G = 0 is allowed there): it
+/// must not be below AB13MD's mixed bound by more than the printed digits.
 #[test]
 fn ab13md_complex_bound_is_not_below_mixed_bound() {
+    let (z, _, s_cplx, printed) = read();
+    let ub_c = mu_upper(&z, &s_cplx).unwrap();
+    assert!(ub_c.value >= printed * (1.0 - 5e-10), "{} < {printed}", ub_c.value);
+}
+
+/// The D,G bound reproduces AB13MD's value to its printed 10 significant digits (half a unit
+/// of the last digit, 5e-10 relative at 0.417…D+02, is the printing's resolution).
+#[test]
+fn ab13md_reproduces_printed_upper_bound() {
     let (z, s_mixed, s_cplx, printed) = read();
     let ub = mu_upper(&z, &s_mixed).unwrap();
     let ub_c = mu_upper(&z, &s_cplx).unwrap();
     println!(
-        "AB13MD printed {printed:.10e}, ours (real treated as complex) {:.10e}",
-        ub.value
+        "AB13MD printed {printed:.10e}, ours mixed {:.12e}, complex {:.12e}",
+        ub.value, ub_c.value
     );
-    assert!((ub.value - ub_c.value).abs() <= 1e-12 * ub.value);
-    assert!(ub.value >= printed * (1.0 - 5e-10));
-}
-
-/// Reproducing AB13MD's value to its printed 10 digits needs the G-scalings of the real blocks.
-#[test]
-#[ignore = "known failure: G-scaling for real blocks is not implemented (complex D bound only)"]
-fn ab13md_reproduces_printed_upper_bound() {
-    let (z, s_mixed, _, printed) = read();
-    let ub = mu_upper(&z, &s_mixed).unwrap();
-    assert!((ub.value - printed).abs() <= 5e-10 * printed);
+    assert!((ub.value - printed).abs() <= 1.2e-10 * printed);
+    // The certificate: the LMI value evaluated at the returned D and G.
+    let g = ub.g.as_ref().unwrap();
+    let x = &ub.d * &z * ub.d_right.clone().try_inverse().unwrap();
+    let j = Complex64::new(0.0, 1.0);
+    let h = x.adjoint() * &x + (g * &x - x.adjoint() * g) * j;
+    let h = (&h + h.adjoint()) * Complex64::new(0.5, 0.0);
+    let lmax = h.symmetric_eigenvalues().max();
+    assert!((lmax.sqrt() - ub.value).abs() <= 1e-12 * ub.value);
 }

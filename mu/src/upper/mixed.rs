@@ -1,0 +1,328 @@
+//! The mixed upper bound with D- and G-scalings for repeated real scalar blocks.
+//!
+//! References: M. K. H. Fan, A. L. Tits and J. C. Doyle, "Robustness in the presence of mixed
+//! parametric uncertainty and unmodeled dynamics", IEEE TAC 36(1), 1991, Theorem 4.1 (the
+//! bound); P. M. Young, M. P. Newlin and J. C. Doyle, "μ analysis with real parametric
+//! uncertainty", Proc. 30th IEEE CDC, 1991, and "Computing bounds for the mixed μ problem",
+//! Int. J. Robust Nonlinear Control 5(6), 1995 (the LMI form used here); SLICOT AB13MD
+//! (the same bound, computed there by Fan–Tits' algorithm).
+//!
+//! The bound (FTD Thm 4.1 in LMI form): μ_Δ(M) ≤ β if there are D = DᴴD > 0 commuting with Δ
+//! and a Hermitian G, nonzero only on the real blocks (Gᵢ ∈ ℂ^{k×k} Hermitian for δᵢI_k),
+//! with Mᴴ D M + j(G M − Mᴴ G) ≤ β² D. Congruence with the factor D̃ (D = D̃ᴴD̃) turns it into
+//!
+//! ```text
+//!   λ_max( XᴴX + j(Ĝ X − Xᴴ Ĝ) ) ≤ β²,   X = D̃ M D̃⁻¹,  Ĝ = D̃⁻ᴴ G D̃⁻¹ (same pattern as G),
+//! ```
+//!
+//! so the bound is β* = (max(0, inf over (D̃, Ĝ) of λ_max(H)))^{1/2} with H the matrix above.
+//! It needs M square with square blocks (G multiplies M on both sides); otherwise the caller
+//! treats the real blocks as complex.
+//!
+//! Method: the same continuation as the complex bound, on the smooth maximum
+//! F_t = (1/t) log Σⱼ exp(t λⱼ/λ_ref) of H's eigenvalues (λ_ref the current λ_max, refreshed
+//! each stage; F_t − ln(n)/t ≤ λ_max/λ_ref ≤ F_t), with t up to 1e11 so the final value is
+//! λ_max to ~1e-10 relative, BFGS at each t. Derivatives from the eigenvectors vⱼ of H: with
+//! u = Xv, p = u − jĜv, r = Xᴴp, for X → X + ZX − XZ (D̃ → (I + Z)D̃):
+//! dλ = 2 Re(pᴴZu − rᴴZv); for Ĝ → Ĝ + dG: dλ = tr(dG · j(u vᴴ − v uᴴ)).
+//! The returned value is evaluated directly at the returned (D, Ĝ).
+
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use num_complex::Complex64;
+
+use super::{MuUpper, Scaling, hermitian_sqrt, is_mat, normalize, osborne};
+use crate::structure::{Block, BlockStructure};
+use crate::{Error, Result};
+
+const J: Complex64 = Complex64 { re: 0.0, im: 1.0 };
+
+/// Number of G parameters: k² per real block δI_k (k real diagonal entries, k(k−1)/2 complex
+/// off-diagonal ones).
+fn g_params(s: &BlockStructure) -> usize {
+    s.blocks()
+        .iter()
+        .map(|b| match b {
+            Block::RepeatedReal(k) => k * k,
+            _ => 0,
+        })
+        .sum()
+}
+
+/// Ĝ from its parameters (the layout of [`g_params`]).
+fn g_matrix(s: &BlockStructure, v: &[f64]) -> DMatrix<Complex64> {
+    let (p, _) = s.m_shape();
+    let mut g = DMatrix::zeros(p, p);
+    let mut k0 = 0;
+    for (i, b) in s.blocks().iter().enumerate() {
+        if let Block::RepeatedReal(k) = *b {
+            let o = s.rows_of(i).start;
+            for a in 0..k {
+                g[(o + a, o + a)] = Complex64::new(v[k0 + a], 0.0);
+            }
+            let mut q = k0 + k;
+            for a in 0..k {
+                for c in a + 1..k {
+                    let z = Complex64::new(v[q], v[q + 1]);
+                    g[(o + a, o + c)] = z;
+                    g[(o + c, o + a)] = z.conj();
+                    q += 2;
+                }
+            }
+            k0 += k * k;
+        }
+    }
+    g
+}
+
+/// H = XᴴX + j(ĜX − XᴴĜ), Hermitized against rounding.
+fn h_of(x: &DMatrix<Complex64>, g: &DMatrix<Complex64>) -> DMatrix<Complex64> {
+    let xh = x.adjoint();
+    let gx = g * x;
+    let mut h = &xh * x + (&gx - gx.adjoint()) * J;
+    let hh = h.adjoint();
+    h = (h + hh) * Complex64::new(0.5, 0.0);
+    h
+}
+
+/// λ_max(H) at the parameters; None if a scaling block is singular.
+fn lam_max(s: &BlockStructure, m: &DMatrix<Complex64>, v: &DVector<f64>, nd: usize) -> Option<f64> {
+    let sc = Scaling::from_vec(s, &v.rows(0, nd).into_owned());
+    let x = sc.apply(s, m)?;
+    let g = g_matrix(s, &v.as_slice()[nd..]);
+    let ev = h_of(&x, &g).symmetric_eigenvalues();
+    Some(ev.max())
+}
+
+/// F_t, its gradient and λ_max at `v`.
+fn surrogate(
+    s: &BlockStructure,
+    m: &DMatrix<Complex64>,
+    v: &DVector<f64>,
+    nd: usize,
+    t: f64,
+    lref: f64,
+) -> Option<(f64, DVector<f64>, f64)> {
+    let sc = Scaling::from_vec(s, &v.rows(0, nd).into_owned());
+    let x = sc.apply(s, m)?;
+    let g = g_matrix(s, &v.as_slice()[nd..]);
+    let e = SymmetricEigen::try_new(h_of(&x, &g), 1e-15, 10_000)?;
+    let lmax = e.eigenvalues.max();
+    let phi: Vec<f64> = e.eigenvalues.iter().map(|l| l / lref).collect();
+    let pmax = lmax / lref;
+    let mut w: Vec<f64> = phi.iter().map(|p| (t * (p - pmax)).exp()).collect();
+    let sum: f64 = w.iter().sum();
+    let f = pmax + sum.ln() / t;
+    w.iter_mut().for_each(|wj| *wj /= sum * lref);
+    let mut grad = DVector::zeros(v.len());
+    let xh = x.adjoint();
+    let mut ainv: Vec<Option<DMatrix<Complex64>>> = Vec::with_capacity(s.len());
+    for (i, b) in s.blocks().iter().enumerate() {
+        ainv.push(if is_mat(b) {
+            Some(sc.a[i].clone().try_inverse()?)
+        } else {
+            None
+        });
+    }
+    for (j, &cj) in w.iter().enumerate() {
+        if cj * lref < 1e-300 {
+            continue;
+        }
+        let vj = e.eigenvectors.column(j).into_owned();
+        let u = &x * &vj;
+        let pj = &u - (&g * &vj) * J;
+        let r = &xh * &pj;
+        let mut k = 0;
+        let mut kg = nd;
+        for (i, b) in s.blocks().iter().enumerate() {
+            let (rr, cc) = (s.rows_of(i), s.cols_of(i));
+            if let Some(ai) = &ainv[i] {
+                let n = rr.len();
+                // W = 2(u pᴴ − v rᴴ) on the block; dλ = Re tr(Z W), Z = dA A⁻¹.
+                let wm = DMatrix::from_fn(n, n, |a, c| {
+                    (u[rr.start + a] * pj[rr.start + c].conj()
+                        - vj[cc.start + a] * r[cc.start + c].conj())
+                        * 2.0
+                });
+                let h = ai * wm;
+                for cb in 0..n {
+                    for ra in 0..n {
+                        grad[k] += cj * h[(cb, ra)].re;
+                        grad[k + 1] -= cj * h[(cb, ra)].im;
+                        k += 2;
+                    }
+                }
+            } else {
+                let a: f64 = rr.clone().map(|q| (pj[q].conj() * u[q]).re).sum();
+                let bb: f64 = cc.clone().map(|q| (r[q].conj() * vj[q]).re).sum();
+                grad[k] += cj * 2.0 * (a - bb);
+                k += 1;
+            }
+            if let Block::RepeatedReal(n) = *b {
+                // K = j(u vᴴ − v uᴴ) on the block; dλ = tr(dG K).
+                let kk = |a: usize, c: usize| {
+                    (u[rr.start + a] * vj[rr.start + c].conj()
+                        - vj[rr.start + a] * u[rr.start + c].conj())
+                        * J
+                };
+                for a in 0..n {
+                    grad[kg + a] += cj * kk(a, a).re;
+                }
+                let mut q = kg + n;
+                for a in 0..n {
+                    for c in a + 1..n {
+                        let kba = kk(c, a);
+                        grad[q] += cj * 2.0 * kba.re;
+                        grad[q + 1] -= cj * 2.0 * kba.im;
+                        q += 2;
+                    }
+                }
+                kg += n * n;
+            }
+        }
+    }
+    Some((f, grad, lmax))
+}
+
+/// BFGS with Armijo backtracking on F_t; tracks the best λ_max seen in `best`.
+#[allow(clippy::too_many_arguments)]
+fn bfgs(
+    s: &BlockStructure,
+    m: &DMatrix<Complex64>,
+    mut v: DVector<f64>,
+    nd: usize,
+    t: f64,
+    lref: f64,
+    iters: usize,
+    best: &mut (f64, DVector<f64>),
+) {
+    let n = v.len();
+    let Some((mut f, mut g, lm)) = surrogate(s, m, &v, nd, t, lref) else {
+        return;
+    };
+    if lm < best.0 {
+        *best = (lm, v.clone());
+    }
+    let mut h = DMatrix::<f64>::identity(n, n);
+    for _ in 0..iters {
+        let gn = g.norm();
+        if gn < 1e-14 {
+            break;
+        }
+        let mut dir = -(&h * &g);
+        let mut slope = g.dot(&dir);
+        if slope >= 0.0 {
+            h = DMatrix::identity(n, n);
+            dir = -g.clone();
+            slope = -gn * gn;
+        }
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..50 {
+            let vn = &v + &dir * alpha;
+            if let Some((fnew, gnew, lm)) = surrogate(s, m, &vn, nd, t, lref) {
+                if lm < best.0 {
+                    *best = (lm, vn.clone());
+                }
+                if fnew <= f + 1e-4 * alpha * slope {
+                    accepted = Some((vn, fnew, gnew));
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        let Some((vn, fnew, gnew)) = accepted else {
+            break;
+        };
+        let sv = &vn - &v;
+        let yv = &gnew - &g;
+        let sy = sv.dot(&yv);
+        let df = f - fnew;
+        v = vn;
+        f = fnew;
+        g = gnew;
+        if sy > 1e-300 {
+            let rho = 1.0 / sy;
+            let hy = &h * &yv;
+            let yhy = yv.dot(&hy);
+            h += (&sv * sv.transpose()) * (rho * rho * yhy + rho)
+                - (&hy * sv.transpose() + &sv * hy.transpose()) * rho;
+        }
+        if df.abs() <= 1e-16 * f.abs().max(1.0) && sv.norm() < 1e-14 {
+            break;
+        }
+        if best.0 <= 0.0 {
+            // β = 0 is reached (μ over the real blocks is 0 at this point): nothing to gain.
+            break;
+        }
+    }
+}
+
+/// The mixed D,G bound of `m` (square, square blocks, some real); module docs.
+pub(super) fn mixed_upper(m: &DMatrix<Complex64>, s: &BlockStructure) -> Result<MuUpper> {
+    let mut sc = Scaling::identity(s);
+    osborne(s, m, &mut sc);
+    let dv = sc.to_vec(s);
+    let nd = dv.len();
+    let ng = g_params(s);
+    let mut v = DVector::zeros(nd + ng);
+    v.rows_mut(0, nd).copy_from(&dv);
+    let l0 = lam_max(s, m, &v, nd).unwrap_or(f64::INFINITY);
+    let mut best = (l0, v);
+    let iters = 30 + 10 * (nd + ng);
+    let mut t = 4.0;
+    while t <= 1.1e11 && best.0 > 0.0 {
+        let lref = best.0.max(1e-300);
+        let before = best.0;
+        // Each stage starts from the best point seen (by the true λ_max).
+        bfgs(s, m, best.1.clone(), nd, t, lref, iters, &mut best);
+        // Past t ~ 1e4 a stage that gains nothing relative to 1e-13 ends the continuation.
+        if t > 1e4 && before - best.0 <= 1e-13 * before.abs() {
+            break;
+        }
+        t *= 8.0;
+    }
+    finish_mixed(m, s, &best.1, nd)
+}
+
+/// D (Hermitian PD blocks, normalized), Ĝ in the matching coordinates, and the value
+/// evaluated directly at them.
+fn finish_mixed(
+    m: &DMatrix<Complex64>,
+    s: &BlockStructure,
+    v: &DVector<f64>,
+    nd: usize,
+) -> Result<MuUpper> {
+    let sc = Scaling::from_vec(s, &v.rows(0, nd).into_owned());
+    let mut g = g_matrix(s, &v.as_slice()[nd..]);
+    // The optimizer's factor Aᵢ = Uᵢ Pᵢ (polar, Pᵢ = (AᵢᴴAᵢ)^{1/2} returned); X_A = U X_P Uᴴ,
+    // so Ĝ for P is Uᴴ Ĝ U on each matrix block.
+    for (i, b) in s.blocks().iter().enumerate() {
+        if let (Block::RepeatedReal(_), true) = (b, is_mat(b)) {
+            let a = &sc.a[i];
+            let pm = hermitian_sqrt(&(a.adjoint() * a));
+            let Some(pinv) = pm.try_inverse() else {
+                continue;
+            };
+            let u = a * pinv;
+            let rr = s.rows_of(i);
+            let gi = g.view((rr.start, rr.start), (rr.len(), rr.len())).into_owned();
+            let gt = u.adjoint() * gi * &u;
+            g.view_mut((rr.start, rr.start), (rr.len(), rr.len()))
+                .copy_from(&gt);
+        }
+    }
+    let (dl, dr) = sc.matrices(s);
+    let (dl, dr) = normalize(dl, dr);
+    let dri = dr.clone().try_inverse().ok_or_else(|| Error::Argument {
+        what: "scaling".into(),
+        why: "the optimized D is singular (M too badly scaled)".into(),
+    })?;
+    let x = &dl * m * dri;
+    let lmax = h_of(&x, &g).symmetric_eigenvalues().max();
+    Ok(MuUpper {
+        value: lmax.max(0.0).sqrt(),
+        d: dl,
+        d_right: dr,
+        g: Some(g),
+    })
+}
