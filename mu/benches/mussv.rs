@@ -2,6 +2,8 @@
 //! (< 50 µs), and a robust-performance μ sweep over 1000 frequencies for the quarter-car
 //! structure (two 1×1 complex uncertainties + one 2×2 performance block, M 4×4) of a
 //! deterministic stable 30-state system, on two rayon threads (< 100 ms).
+//! Wall time: on a shared machine the figures include other jobs' load (the per-thread CPU
+//! clock of `/proc/thread-self/schedstat` is too coarse for the ~10 µs single-matrix cases).
 #![allow(missing_docs, clippy::unwrap_used)] // a bench: a panic is the failure report
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -57,7 +59,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("mussv 6x6, repeated 2 + full 1 + full 3", |b| {
         b.iter(|| mussv(&m, &r).unwrap())
     });
+}
 
+fn bench_sweep(c: &mut Criterion) {
     let g = plant();
     let w: Vec<f64> = (0..1000)
         .map(|k| 1e-2 * 1e5f64.powf(k as f64 / 999.0))
@@ -79,5 +83,5 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, bench_sweep);
 criterion_main!(benches);

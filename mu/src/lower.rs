@@ -21,6 +21,7 @@ use nalgebra::{DMatrix, DVector, SVD, Schur};
 use num_complex::Complex64;
 
 use crate::structure::{Block, BlockStructure};
+use crate::upper::hermitian::{gram, lambda_max, mul_adj_into, mul_into};
 use crate::{Error, Result};
 
 pub(crate) mod power;
@@ -254,14 +255,14 @@ pub(crate) fn sigma_max(x: &DMatrix<Complex64>) -> f64 {
         return 0.0;
     }
     let g = if x.nrows() < x.ncols() {
-        x * x.adjoint()
+        gram(&x.adjoint())
     } else {
-        x.adjoint() * x
+        gram(x)
     };
     if !g.iter().all(|z| z.re.is_finite() && z.im.is_finite()) {
         return f64::INFINITY;
     }
-    g.symmetric_eigenvalues().max().max(0.0).sqrt()
+    lambda_max(&g).max(0.0).sqrt()
 }
 
 /// σ̄(Δ) of a block-diagonal Δ: the largest σ̄ of its blocks.
@@ -360,10 +361,9 @@ pub fn mu_lower(
                 .into(),
         });
     }
-    let mh = m.adjoint();
     let mut best: Option<MuLower> = None;
-    for b0 in power_starts(m, &mh, restarts) {
-        let cand = power::power_vectors(structure, m, &mh, &b0, POWER_ITERS, POWER_TOL)
+    for b0 in power_starts(m, restarts) {
+        let cand = power::power_vectors(structure, m, &b0, POWER_ITERS, POWER_TOL)
             .and_then(|pt| from_power(structure, m, &pt));
         if let Some(l) = cand {
             if best.as_ref().is_none_or(|b| l.value > b.value) {
@@ -399,20 +399,19 @@ pub(crate) fn from_power(
 /// Start vectors b₀ ∈ ℂ^q for the vector power iteration: an approximate top right singular
 /// vector of M (a few power steps on MᴴM from a fixed vector), then `restarts` seeded random
 /// phase vectors.
-pub(crate) fn power_starts(
-    m: &DMatrix<Complex64>,
-    mh: &DMatrix<Complex64>,
-    restarts: usize,
-) -> Vec<DVector<Complex64>> {
+pub(crate) fn power_starts(m: &DMatrix<Complex64>, restarts: usize) -> Vec<DVector<Complex64>> {
     let q = m.ncols();
     let mut v = DVector::from_fn(q, |i, _| Complex64::new(1.0, 0.1 * i as f64));
+    let mut mv = DVector::zeros(m.nrows());
+    let mut y = DVector::zeros(q);
     for _ in 0..8 {
-        let y = mh * (m * &v);
+        mul_into(&mut mv, m, &v);
+        mul_adj_into(&mut y, m, &mv);
         let n = y.norm();
         if !(n.is_finite() && n > 0.0) {
             break;
         }
-        v = y / c(n);
+        v = &y / c(n);
     }
     let mut out = vec![v];
     let mut state = 0x5EED_u64;

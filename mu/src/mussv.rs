@@ -60,6 +60,9 @@ impl Default for MussvOptions<'_> {
 /// Relative gap under which the bounds are taken as met and the optimizer is skipped: the
 /// upper bound is then μ to this accuracy.
 const MET: f64 = 1e-9;
+/// First convergence level of the power iteration, tightened to [`POWER_TOL`] only when the
+/// bounds do not meet at it.
+const COARSE_TOL: f64 = 1e-6;
 
 /// Both μ bounds of `m` for `structure`.
 ///
@@ -139,7 +142,6 @@ pub fn mussv_with(
     }
     let (p, q) = s.m_shape();
     let single_repeated = s.len() == 1 && s.blocks()[0].is_repeated();
-    let mh = m.adjoint();
     let mut lower: MuLower = trivial(p, q);
     let mut upper: Option<MuUpper> = None;
     let mut init_d: Option<Vec<f64>> = None;
@@ -148,25 +150,34 @@ pub fn mussv_with(
         if let Some(b0) = opts.warm_start.and_then(|w| warm_vector(m, w)) {
             starts.push(b0);
         }
-        starts.extend(power_starts(m, &mh, opts.restarts));
+        starts.extend(power_starts(m, opts.restarts));
         let scalar = scalar_scalings(s);
         for b0 in &starts {
-            let Some(pt) = power::power_vectors(s, m, &mh, b0, POWER_ITERS, POWER_TOL) else {
+            let Some(mut pt) = power::power_vectors(s, m, b0, POWER_ITERS, COARSE_TOL) else {
                 continue;
             };
-            if let Some(l) = from_power(s, m, &pt) {
-                if l.value > lower.value {
-                    lower = l;
+            // Coarse first: the bounds often meet already; else tighten the same point.
+            for tol in [COARSE_TOL, POWER_TOL] {
+                if tol < COARSE_TOL {
+                    pt = power::resume(s, m, pt, POWER_ITERS, tol);
                 }
-            }
-            if scalar {
-                if let Some(d) = power::d_of(s, &pt) {
-                    if let Some(u) = upper_at(m, s, &d) {
-                        if upper.as_ref().is_none_or(|b| u.value < b.value) {
-                            upper = Some(u);
-                            init_d = Some(d);
+                if let Some(l) = from_power(s, m, &pt) {
+                    if l.value > lower.value {
+                        lower = l;
+                    }
+                }
+                if scalar {
+                    if let Some(d) = power::d_of(s, &pt) {
+                        if let Some(u) = upper_at(m, s, &d) {
+                            if upper.as_ref().is_none_or(|b| u.value < b.value) {
+                                upper = Some(u);
+                                init_d = Some(d);
+                            }
                         }
                     }
+                }
+                if met(&upper, &lower) {
+                    break;
                 }
             }
             if met(&upper, &lower) {

@@ -49,6 +49,7 @@ pub struct MuUpper {
     pub g: Option<DMatrix<Complex64>>,
 }
 
+pub(crate) mod hermitian;
 mod mixed;
 
 /// Block diagonal scalings being optimized.

@@ -25,6 +25,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 use crate::structure::{Block, BlockStructure};
+use crate::upper::hermitian::{mul_adj_into, mul_into};
 
 /// The vectors of the iteration at its last step.
 pub(crate) struct PowerPoint {
@@ -109,17 +110,20 @@ fn phase(z: Complex64) -> Complex64 {
     }
 }
 
-/// y = A x without allocation.
-fn gemv(y: &mut DVector<Complex64>, a: &DMatrix<Complex64>, x: &DVector<Complex64>) {
-    y.gemv(Complex64::new(1.0, 0.0), a, x, Complex64::new(0.0, 0.0));
+/// ‖x − y‖ without allocation.
+fn dist(x: &DVector<Complex64>, y: &DVector<Complex64>) -> f64 {
+    x.iter()
+        .zip(y.iter())
+        .map(|(a, b)| (a - b).norm_sqr())
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Runs the iteration from `b0` for at most `iters` steps; stops when a and w have converged
-/// to `tol` (2-norm change of the unit vectors). `mh` is Mᴴ.
+/// to `tol` (2-norm change of the unit vectors).
 pub(crate) fn power_vectors(
     s: &BlockStructure,
     m: &DMatrix<Complex64>,
-    mh: &DMatrix<Complex64>,
     b0: &DVector<Complex64>,
     iters: usize,
     tol: f64,
@@ -127,39 +131,60 @@ pub(crate) fn power_vectors(
     let (p, q) = s.m_shape();
     let mut b = b0.clone();
     let mut a = DVector::zeros(p);
-    gemv(&mut a, m, &b);
-    let mut beta = a.norm();
+    mul_into(&mut a, m, &b);
+    let beta = a.norm();
     if beta <= TINY || !beta.is_finite() {
         return None;
     }
     a /= Complex64::new(beta, 0.0);
-    let mut z = a.clone();
+    let z = a.clone();
     let mut w = DVector::zeros(q);
-    gemv(&mut w, mh, &z);
+    mul_adj_into(&mut w, m, &z);
     let nw = w.norm();
     if nw <= TINY {
         return None;
     }
     w /= Complex64::new(nw, 0.0);
+    align_b(s, &a, &w, &mut b);
+    Some(resume(s, m, PowerPoint { beta, a, b, w }, iters, tol))
+}
+
+/// Continues the iteration from a previous point (its a and w) until the unit vectors move
+/// less than `tol` in a step, or `iters` steps.
+pub(crate) fn resume(
+    s: &BlockStructure,
+    m: &DMatrix<Complex64>,
+    pt: PowerPoint,
+    iters: usize,
+    tol: f64,
+) -> PowerPoint {
+    let PowerPoint {
+        mut beta,
+        mut a,
+        mut b,
+        mut w,
+    } = pt;
+    let (p, q) = s.m_shape();
+    let mut z = DVector::zeros(p);
     let mut a_new = DVector::zeros(p);
     let mut w_new = DVector::zeros(q);
     for _ in 0..iters {
         align_b(s, &a, &w, &mut b);
-        gemv(&mut a_new, m, &b);
+        mul_into(&mut a_new, m, &b);
         let bn = a_new.norm();
         if bn <= TINY || !bn.is_finite() {
             break;
         }
         a_new /= Complex64::new(bn, 0.0);
         align_z(s, &a_new, &w, &mut z);
-        gemv(&mut w_new, mh, &z);
+        mul_adj_into(&mut w_new, m, &z);
         let wn = w_new.norm();
         if wn <= TINY || !wn.is_finite() {
             break;
         }
         w_new /= Complex64::new(wn, 0.0);
-        let da = (&a_new - &a).norm();
-        let dw = (&w_new - &w).norm();
+        let da = dist(&a_new, &a);
+        let dw = dist(&w_new, &w);
         std::mem::swap(&mut a, &mut a_new);
         std::mem::swap(&mut w, &mut w_new);
         beta = bn;
@@ -168,7 +193,7 @@ pub(crate) fn power_vectors(
         }
     }
     align_b(s, &a, &w, &mut b);
-    Some(PowerPoint { beta, a, b, w })
+    PowerPoint { beta, a, b, w }
 }
 
 /// Q (q×p, in the unit ball of the structure) with Q a = b, from the aligned vectors.
