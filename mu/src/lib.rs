@@ -14,9 +14,9 @@ pub mod upper;
 
 pub use lower::{MuLower, mu_lower};
 pub use mussv::{MuBounds, mussv};
+pub use mussv::{MussvOptions, mussv_with};
 pub use num_complex::Complex64;
 pub use structure::{Block, BlockStructure};
+pub use sweep::MuPeak;
 pub use sweep::{MuSweep, mu_sweep, mu_sweep_frd};
 pub use upper::{MuUpper, mu_upper};
-pub use mussv::{MussvOptions, mussv_with};
-pub use sweep::MuPeak;

@@ -270,7 +270,11 @@ fn sigma_max_blocks(s: &BlockStructure, delta: &DMatrix<Complex64>) -> f64 {
     (0..s.len())
         .map(|i| {
             let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-            sigma_max(&delta.view((cc.start, rr.start), (cc.len(), rr.len())).into_owned())
+            sigma_max(
+                &delta
+                    .view((cc.start, rr.start), (cc.len(), rr.len()))
+                    .into_owned(),
+            )
         })
         .fold(0.0, f64::max)
 }

@@ -14,9 +14,9 @@ use crate::lower::{
     MuLower, POWER_ITERS, POWER_TOL, from_power, lower_with_start, power, power_starts, trivial,
 };
 use crate::structure::BlockStructure;
-use crate::upper::{MuUpper, scalar_scalings, upper_at, upper_from};
 #[cfg(doc)]
 use crate::upper::mu_upper;
+use crate::upper::{MuUpper, scalar_scalings, upper_at, upper_from};
 
 /// Upper and lower bounds of μ with their certificates.
 #[derive(Debug, Clone)]

@@ -265,7 +265,10 @@ fn refine_peak(sys: &StateSpace, sw: &MuSweep, s: &BlockStructure) -> Result<Opt
     }
     for (w, bd) in [f1, f2] {
         if bd.upper > best.bounds.upper {
-            best = MuPeak { freq: w, bounds: bd };
+            best = MuPeak {
+                freq: w,
+                bounds: bd,
+            };
         }
     }
     Ok(Some(best))

@@ -90,7 +90,13 @@ impl Scaling {
     fn nparams(s: &BlockStructure) -> usize {
         s.blocks()
             .iter()
-            .map(|b| if is_mat(b) { 2 * b.shape().0 * b.shape().0 } else { 1 })
+            .map(|b| {
+                if is_mat(b) {
+                    b.shape().0 * b.shape().0
+                } else {
+                    1
+                }
+            })
             .sum()
     }
 
@@ -98,9 +104,20 @@ impl Scaling {
         let mut v = Vec::with_capacity(Self::nparams(s));
         for (i, b) in s.blocks().iter().enumerate() {
             if is_mat(b) {
-                for z in self.a[i].iter() {
-                    v.push(z.re);
-                    v.push(z.im);
+                // Aᵢ upper triangular with a positive diagonal (a Cholesky factor of DᵢᴴDᵢ:
+                // every Hermitian PD scaling has one, and no unitary factor is left to make
+                // the optimizer's Hessian singular): log of the diagonal, then the strict
+                // upper entries (re, im), column by column.
+                let a = &self.a[i];
+                for cb in 0..a.ncols() {
+                    for ra in 0..=cb {
+                        if ra == cb {
+                            v.push(a[(ra, cb)].re.max(1e-300).ln());
+                        } else {
+                            v.push(a[(ra, cb)].re);
+                            v.push(a[(ra, cb)].im);
+                        }
+                    }
                 }
             } else {
                 v.push(self.logd[i]);
@@ -114,9 +131,18 @@ impl Scaling {
         let mut p = 0;
         for (i, b) in s.blocks().iter().enumerate() {
             if is_mat(b) {
-                for z in out.a[i].iter_mut() {
-                    *z = Complex64::new(v[p], v[p + 1]);
-                    p += 2;
+                let a = &mut out.a[i];
+                a.fill(Complex64::new(0.0, 0.0));
+                for cb in 0..a.ncols() {
+                    for ra in 0..=cb {
+                        if ra == cb {
+                            a[(ra, cb)] = c(v[p].exp());
+                            p += 1;
+                        } else {
+                            a[(ra, cb)] = Complex64::new(v[p], v[p + 1]);
+                            p += 2;
+                        }
+                    }
                 }
             } else {
                 out.logd[i] = v[p];
@@ -178,6 +204,26 @@ impl Scaling {
     }
 }
 
+/// Adds `wgt ×` the gradient of Re tr(dA·A⁻¹W) = Re tr(dA·h) (h = A⁻¹W) with respect to the
+/// triangular parameters of A (`Scaling::to_vec`) into `g`: ∂/∂Re A(r,c) = Re h(c,r),
+/// ∂/∂Im A(r,c) = −Im h(c,r), and ∂/∂log A(r,r) = A(r,r)·Re h(r,r).
+fn tri_grad(h: &DMatrix<Complex64>, a: &DMatrix<Complex64>, wgt: f64, g: &mut [f64]) {
+    let mut p = 0;
+    for cb in 0..a.ncols() {
+        for ra in 0..=cb {
+            let hba = h[(cb, ra)];
+            if ra == cb {
+                g[p] += wgt * a[(ra, ra)].re * hba.re;
+                p += 1;
+            } else {
+                g[p] += wgt * hba.re;
+                g[p + 1] -= wgt * hba.im;
+                p += 2;
+            }
+        }
+    }
+}
+
 /// (AᴴA)^{1/2} for Hermitian PSD input, by the Hermitian eigendecomposition.
 fn hermitian_sqrt(h: &DMatrix<Complex64>) -> DMatrix<Complex64> {
     let hs = (h + h.adjoint()) * c(0.5);
@@ -229,15 +275,8 @@ fn surrogate(
             }
             let ainv = sc.a[i].clone().try_inverse()?;
             let h = ainv * wm;
-            // Column-major, the order of `DMatrix::iter` in `to_vec`/`from_vec`.
-            for cb in 0..k {
-                for ra in 0..k {
-                    let hba = h[(cb, ra)];
-                    g[p] = hba.re;
-                    g[p + 1] = -hba.im;
-                    p += 2;
-                }
-            }
+            tri_grad(&h, &sc.a[i], 1.0, &mut g.as_mut_slice()[p..]);
+            p += k * k;
         } else {
             let mut gi = 0.0;
             for (j, &wj) in w.iter().enumerate() {

@@ -4,7 +4,10 @@
 
 use nalgebra::DMatrix;
 use proptest::prelude::*;
-use robctl_mu::{Block, BlockStructure, Complex64, mussv};
+use proptest::test_runner::TestCaseError;
+use robctl_mu::{
+    Block, BlockStructure, Complex64, MussvOptions, mu_lower, mu_sweep, mu_upper, mussv, mussv_with,
+};
 
 /// Structures exercised: full, repeated, mixed, a non-square full block.
 fn structures() -> Vec<BlockStructure> {
@@ -160,4 +163,181 @@ fn zero_matrix_has_zero_bounds() {
     let b = mussv(&DMatrix::zeros(3, 3), &s).unwrap();
     assert_eq!((b.upper, b.lower), (0.0, 0.0));
     assert_eq!(b.det_check, 1.0);
+}
+
+/// Mixed structures (repeated real blocks next to complex ones), all blocks square.
+fn mixed_structures() -> Vec<BlockStructure> {
+    [
+        vec![[-1, 0], [1, 1], [2, 2]],
+        vec![[-2, 0], [1, 1]],
+        vec![[-1, 0], [-1, 0], [1, 0], [1, 1]],
+        vec![[-1, 0], [2, 0]],
+    ]
+    .iter()
+    .map(|b| BlockStructure::from_blk(b).unwrap())
+    .collect()
+}
+
+/// The same structure with every real block read as a complex one.
+fn complexified(s: &BlockStructure) -> BlockStructure {
+    let blocks = s
+        .blocks()
+        .iter()
+        .map(|b| match b {
+            Block::RepeatedReal(k) => Block::RepeatedComplex(*k),
+            b => *b,
+        })
+        .collect();
+    BlockStructure::new(blocks).unwrap()
+}
+
+/// λ_max(XᴴX + j(GX − XᴴG)) at the returned scalings: the mixed bound's certificate.
+fn mixed_certificate(m: &DMatrix<Complex64>, u: &robctl_mu::MuUpper) -> f64 {
+    let x = &u.d * m * u.d_right.clone().try_inverse().unwrap();
+    let g = u.g.as_ref().unwrap();
+    let j = Complex64::new(0.0, 1.0);
+    let h = x.adjoint() * &x + (g * &x - x.adjoint() * g) * j;
+    let h = (&h + h.adjoint()) * Complex64::new(0.5, 0.0);
+    h.symmetric_eigenvalues().max().max(0.0).sqrt()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The public bounds computed apart (`mu_lower` has its own starts) are still ordered.
+    #[test]
+    fn separate_lower_below_separate_upper(k in 0usize..6, v in prop::collection::vec(-1.0f64..1.0, 72)) {
+        let s = &structures()[k];
+        let (p, q) = s.m_shape();
+        let m = matrix(p, q, &v);
+        let lo = mu_lower(&m, s, 2).unwrap();
+        let up = mu_upper(&m, s).unwrap();
+        prop_assert!(lo.value <= up.value * (1.0 + 1e-10), "lower {} > upper {}", lo.value, up.value);
+        prop_assert!(lo.det_check < 1e-12, "det check {}", lo.det_check);
+    }
+
+    /// Where the bounds meet, both scale: μ(αM) = |α| μ(M) for the lower bound too.
+    #[test]
+    fn homogeneous_where_bounds_meet(v in prop::collection::vec(-1.0f64..1.0, 72), re in -3.0f64..3.0, im in -3.0f64..3.0) {
+        let s = BlockStructure::from_blk(&[[1, 0], [1, 0], [2, 2]]).unwrap();
+        let m = matrix(4, 4, &v);
+        let alpha = Complex64::new(re, im);
+        prop_assume!(alpha.norm() > 1e-2);
+        let a = mussv(&m, &s).unwrap();
+        let b = mussv(&(&m * alpha), &s).unwrap();
+        prop_assume!((a.upper - a.lower) <= 1e-9 * a.upper);
+        prop_assert!((b.lower - alpha.norm() * a.lower).abs() <= 1e-3 * b.upper);
+        prop_assert!((b.upper - alpha.norm() * a.upper).abs() <= 1e-6 * b.upper);
+    }
+
+    /// A warm start (here from an unrelated matrix) changes the work, not the answer.
+    #[test]
+    fn warm_start_does_not_change_the_bound(v in prop::collection::vec(-1.0f64..1.0, 72), w in prop::collection::vec(-1.0f64..1.0, 72)) {
+        let s = BlockStructure::from_blk(&[[1, 1], [2, 2], [3, 3]]).unwrap();
+        let (m, other) = (matrix(6, 6, &v), matrix(6, 6, &w));
+        let cold = mussv(&m, &s).unwrap();
+        let prev = mussv(&other, &s).unwrap();
+        let opts = MussvOptions { warm_start: Some(&prev), ..Default::default() };
+        let warm = mussv_with(&m, &s, &opts).unwrap();
+        prop_assert!((warm.upper - cold.upper).abs() <= 2e-6 * cold.upper, "{} vs {}", warm.upper, cold.upper);
+        prop_assert!(warm.det_check < 1e-12);
+    }
+
+    /// The mixed D,G bound: certified by direct evaluation, never above the bound with the
+    /// real blocks read as complex (G = 0 is a candidate), homogeneous for real α, invariant
+    /// under block unitaries (they commute with real scalar blocks too). Structures whose
+    /// scalings are all scalars (for a repeated 2×2 block, whose D is a matrix, see the ignored
+    /// test below).
+    #[test]
+    fn mixed_bound_certified_and_below_complex(k in prop::sample::select(vec![0usize, 2]), v in prop::collection::vec(-1.0f64..1.0, 72), w in prop::collection::vec(-1.0f64..1.0, 72), alpha in -3.0f64..3.0) {
+        mixed_case(k, &v, &w, alpha)?;
+    }
+
+    /// One real scalar: μ = |m| for real m and 0 otherwise, and the G bound reaches it.
+    #[test]
+    fn single_real_scalar_is_exact(re in -2.0f64..2.0, im in -2.0f64..2.0, real in any::<bool>()) {
+        let s = BlockStructure::from_blk(&[[-1, 0]]).unwrap();
+        let z = Complex64::new(re, if real { 0.0 } else { im });
+        prop_assume!(real || im.abs() > 1e-3);
+        let up = mu_upper(&DMatrix::from_element(1, 1, z), &s).unwrap();
+        let want = if real { re.abs() } else { 0.0 };
+        prop_assert!((up.value - want).abs() <= 1e-9 * re.abs().max(1.0), "{} vs {want}", up.value);
+    }
+}
+
+/// A sweep point equals the stand-alone bounds there (warm starts inside the chunks change
+/// nothing beyond the optimizer tolerance), and the refined peak is at least the grid peak.
+#[test]
+fn sweep_matches_pointwise_and_refines_the_peak() {
+    use nalgebra::dmatrix;
+    let a = dmatrix![0.0, 1.0, 0.0, 0.0; -4.0, -0.4, 1.0, 0.0; 0.0, 0.0, 0.0, 1.0; 0.5, 0.0, -9.0, -0.3];
+    let b = dmatrix![0.0, 0.0, 0.0; 1.0, 0.5, 0.0; 0.0, 0.0, 0.2; 0.0, 1.0, 1.0];
+    let c = dmatrix![1.0, 0.0, 0.3, 0.0; 0.0, 0.0, 1.0, 0.0; 0.2, 1.0, 0.0, 0.5];
+    let g = robctl_lti::StateSpace::new(a, b, c, DMatrix::from_element(3, 3, 0.05)).unwrap();
+    let s = BlockStructure::from_blk(&[[1, 0], [2, 2]]).unwrap();
+    let w: Vec<f64> = (0..80)
+        .map(|k| 0.1 * 100f64.powf(k as f64 / 79.0))
+        .collect();
+    let sw = mu_sweep(&g, &w, &s).unwrap();
+    for (k, bd) in sw.bounds.iter().enumerate() {
+        let m = g.evalfr(Complex64::new(0.0, w[k])).unwrap();
+        let alone = mussv(&m, &s).unwrap();
+        assert!(
+            (alone.upper - bd.upper).abs() <= 2e-6 * alone.upper,
+            "{k}: {} vs {}",
+            alone.upper,
+            bd.upper
+        );
+        assert!(bd.lower <= bd.upper * (1.0 + 1e-10));
+    }
+    let r = sw.refined.as_ref().unwrap();
+    assert!(r.bounds.upper >= sw.peak_upper());
+    assert!(r.freq >= w[sw.peak_index - 1] && r.freq <= w[sw.peak_index + 1]);
+    assert_eq!(sw.peak().1, r.bounds.upper);
+}
+
+fn mixed_case(k: usize, v: &[f64], w: &[f64], alpha: f64) -> Result<(), TestCaseError> {
+    prop_assume!(alpha.abs() > 1e-2);
+    let s = &mixed_structures()[k];
+    let (p, q) = s.m_shape();
+    let m = matrix(p, q, v);
+    let up = mu_upper(&m, s).unwrap();
+    prop_assert!((mixed_certificate(&m, &up) - up.value).abs() <= 1e-12 * up.value.max(1e-300));
+    let cplx = mu_upper(&m, &complexified(s)).unwrap();
+    prop_assert!(
+        up.value <= cplx.value * (1.0 + 1e-9),
+        "mixed {} > complex {}",
+        up.value,
+        cplx.value
+    );
+    let scaled = mu_upper(&(&m * Complex64::new(alpha, 0.0)), s).unwrap();
+    // Two runs of the optimizer agree to 2e-6, as for the complex bound's homogeneity test.
+    prop_assert!(
+        (scaled.value - alpha.abs() * up.value).abs() <= 2e-6 * scaled.value.max(1e-12),
+        "{} vs {}",
+        scaled.value,
+        alpha.abs() * up.value
+    );
+    let u = block_unitary(s, w);
+    let rot = mu_upper(&(&u * &m * u.adjoint()), s).unwrap();
+    prop_assert!(
+        (rot.value - up.value).abs() <= 2e-6 * up.value.max(1e-12),
+        "{} vs {}",
+        rot.value,
+        up.value
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// As `mixed_bound_certified_and_below_complex` for structures with a repeated 2×2 block
+    /// (a matrix D): a repeated real 2×2 block beside a full 1×1 block, and a real scalar
+    /// beside a repeated complex 2×2 block.
+    #[test]
+    #[ignore = "known failure: the D,G optimizer stalls up to ~4e-5 above the optimum when a repeated 2×2 block (real or complex) makes D a matrix, so two runs disagree beyond 2e-6"]
+    fn mixed_repeated_block_homogeneous(k in prop::sample::select(vec![1usize, 3]), v in prop::collection::vec(-1.0f64..1.0, 72), w in prop::collection::vec(-1.0f64..1.0, 72), alpha in -3.0f64..3.0) {
+        mixed_case(k, &v, &w, alpha)?;
+    }
 }

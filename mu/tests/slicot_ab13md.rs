@@ -72,7 +72,11 @@ fn read() -> (DMatrix<Complex64>, BlockStructure, BlockStructure, f64) {
 fn ab13md_complex_bound_is_not_below_mixed_bound() {
     let (z, _, s_cplx, printed) = read();
     let ub_c = mu_upper(&z, &s_cplx).unwrap();
-    assert!(ub_c.value >= printed * (1.0 - 5e-10), "{} < {printed}", ub_c.value);
+    assert!(
+        ub_c.value >= printed * (1.0 - 5e-10),
+        "{} < {printed}",
+        ub_c.value
+    );
 }
 
 /// The D,G bound reproduces AB13MD's value to its printed 10 significant digits (half a unit

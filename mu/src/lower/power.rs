@@ -42,7 +42,12 @@ pub(crate) struct PowerPoint {
 const TINY: f64 = 1e-300;
 
 /// zᵢ from aᵢ and wᵢ (module docs), in place into `z`.
-fn align_z(s: &BlockStructure, a: &DVector<Complex64>, w: &DVector<Complex64>, z: &mut DVector<Complex64>) {
+fn align_z(
+    s: &BlockStructure,
+    a: &DVector<Complex64>,
+    w: &DVector<Complex64>,
+    z: &mut DVector<Complex64>,
+) {
     for (i, blk) in s.blocks().iter().enumerate() {
         let (rr, cc) = (s.rows_of(i), s.cols_of(i));
         let na = norm(a, rr.clone());
@@ -65,7 +70,12 @@ fn align_z(s: &BlockStructure, a: &DVector<Complex64>, w: &DVector<Complex64>, z
 }
 
 /// bᵢ from aᵢ and wᵢ (module docs), in place into `b`.
-fn align_b(s: &BlockStructure, a: &DVector<Complex64>, w: &DVector<Complex64>, b: &mut DVector<Complex64>) {
+fn align_b(
+    s: &BlockStructure,
+    a: &DVector<Complex64>,
+    w: &DVector<Complex64>,
+    b: &mut DVector<Complex64>,
+) {
     for (i, blk) in s.blocks().iter().enumerate() {
         let (rr, cc) = (s.rows_of(i), s.cols_of(i));
         let na = norm(a, rr.clone());

@@ -98,7 +98,9 @@ fn top_of_tridiagonal(d: &[f64], e: &[f64]) -> f64 {
         l + r
     };
     let mut lo = (0..n).map(|i| d[i] - off(i)).fold(f64::INFINITY, f64::min);
-    let mut hi = (0..n).map(|i| d[i] + off(i)).fold(f64::NEG_INFINITY, f64::max);
+    let mut hi = (0..n)
+        .map(|i| d[i] + off(i))
+        .fold(f64::NEG_INFINITY, f64::max);
     let scale = lo.abs().max(hi.abs());
     if scale == 0.0 {
         return 0.0;
@@ -193,14 +195,20 @@ mod tests {
     fn lambda_max_matches_a_full_eigensolver() {
         for n in 1..9 {
             let x = DMatrix::from_fn(n, n, |i, j| {
-                Complex64::new(((i * 7 + j * 3) % 11) as f64 - 5.0, ((i + 2 * j) % 5) as f64 - 2.0)
+                Complex64::new(
+                    ((i * 7 + j * 3) % 11) as f64 - 5.0,
+                    ((i + 2 * j) % 5) as f64 - 2.0,
+                )
             });
             let h = &x.adjoint() * &x - DMatrix::identity(n, n) * Complex64::new(30.0, 0.0);
             let want = h.symmetric_eigenvalues().max();
             let got = lambda_max(&h);
             let scale = h.norm();
             // Both are backward stable: agreement to a few n·ε·‖H‖.
-            assert!((got - want).abs() <= 20.0 * n as f64 * f64::EPSILON * scale, "n {n}: {got} vs {want}");
+            assert!(
+                (got - want).abs() <= 20.0 * n as f64 * f64::EPSILON * scale,
+                "n {n}: {got} vs {want}"
+            );
             let g = gram(&x);
             assert!((g - x.adjoint() * &x).norm() <= 1e-13 * scale);
         }

@@ -21,8 +21,12 @@
 //!
 //! Method: the same continuation as the complex bound, on the smooth maximum
 //! F_t = (1/t) log Σⱼ exp(t λⱼ/λ_ref) of H's eigenvalues (λ_ref the current λ_max, refreshed
-//! each stage; F_t − ln(n)/t ≤ λ_max/λ_ref ≤ F_t), with t up to 1e11 so the final value is
-//! λ_max to ~1e-10 relative, BFGS at each t. Derivatives from the eigenvectors vⱼ of H: with
+//! each stage; F_t − ln(n)/t ≤ λ_max/λ_ref ≤ F_t), with t up to 1e11, BFGS at each t from
+//! the best point seen, Ĝ scaled by the starting σ̄ so the iteration is invariant to the scale
+//! of M. Accuracy as measured: 1e-10 relative on SLICOT's AB13MD example; with a repeated
+//! 2×2 block (real or complex: a matrix D) on random 3×3 matrices, BFGS stalls at large t
+//! leave up to ~4e-5 relative above the optimum (the value stays a valid, certified bound).
+//! Derivatives from the eigenvectors vⱼ of H: with
 //! u = Xv, p = u − jĜv, r = Xᴴp, for X → X + ZX − XZ (D̃ → (I + Z)D̃):
 //! dλ = 2 Re(pᴴZu − rᴴZv); for Ĝ → Ĝ + dG: dλ = tr(dG · j(u vᴴ − v uᴴ)).
 //! The returned value is evaluated directly at the returned (D, Ĝ).
@@ -30,11 +34,16 @@
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use num_complex::Complex64;
 
-use super::{MuUpper, Scaling, hermitian_sqrt, is_mat, normalize, osborne};
+use super::{MuUpper, Scaling, hermitian_sqrt, is_mat, normalize, osborne, tri_grad};
 use crate::structure::{Block, BlockStructure};
 use crate::{Error, Result};
 
 const J: Complex64 = Complex64 { re: 0.0, im: 1.0 };
+
+/// Box on the D parameters (log dᵢ, log of the triangular factors' diagonal, their other
+/// entries): where the infimum is approached only as some dᵢ → 0 or ∞, the optimizer stops
+/// at e^±40 instead of overflowing; the bound there is within rounding of the limit.
+const D_BOX: f64 = 40.0;
 
 /// Number of G parameters: k² per real block δI_k (k real diagonal entries, k(k−1)/2 complex
 /// off-diagonal ones).
@@ -85,12 +94,22 @@ fn h_of(x: &DMatrix<Complex64>, g: &DMatrix<Complex64>) -> DMatrix<Complex64> {
 }
 
 /// λ_max(H) at the parameters; None if a scaling block is singular.
-fn lam_max(s: &BlockStructure, m: &DMatrix<Complex64>, v: &DVector<f64>, nd: usize) -> Option<f64> {
+fn lam_max(
+    s: &BlockStructure,
+    m: &DMatrix<Complex64>,
+    v: &DVector<f64>,
+    nd: usize,
+    gs: f64,
+) -> Option<f64> {
+    if v.rows(0, nd).amax() > D_BOX {
+        return None;
+    }
     let sc = Scaling::from_vec(s, &v.rows(0, nd).into_owned());
     let x = sc.apply(s, m)?;
-    let g = g_matrix(s, &v.as_slice()[nd..]);
+    let g = g_matrix(s, &v.as_slice()[nd..]) * Complex64::new(gs, 0.0);
     let ev = h_of(&x, &g).symmetric_eigenvalues();
-    Some(ev.max())
+    let l = ev.max();
+    (l.is_finite() && ev.iter().all(|x| x.is_finite())).then_some(l)
 }
 
 /// F_t, its gradient and λ_max at `v`.
@@ -99,14 +118,21 @@ fn surrogate(
     m: &DMatrix<Complex64>,
     v: &DVector<f64>,
     nd: usize,
+    gs: f64,
     t: f64,
     lref: f64,
 ) -> Option<(f64, DVector<f64>, f64)> {
+    if v.rows(0, nd).amax() > D_BOX {
+        return None;
+    }
     let sc = Scaling::from_vec(s, &v.rows(0, nd).into_owned());
     let x = sc.apply(s, m)?;
-    let g = g_matrix(s, &v.as_slice()[nd..]);
+    let g = g_matrix(s, &v.as_slice()[nd..]) * Complex64::new(gs, 0.0);
     let e = SymmetricEigen::try_new(h_of(&x, &g), 1e-15, 10_000)?;
     let lmax = e.eigenvalues.max();
+    if !lmax.is_finite() || !e.eigenvalues.iter().all(|l| l.is_finite()) {
+        return None;
+    }
     let phi: Vec<f64> = e.eigenvalues.iter().map(|l| l / lref).collect();
     let pmax = lmax / lref;
     let mut w: Vec<f64> = phi.iter().map(|p| (t * (p - pmax)).exp()).collect();
@@ -144,13 +170,8 @@ fn surrogate(
                         * 2.0
                 });
                 let h = ai * wm;
-                for cb in 0..n {
-                    for ra in 0..n {
-                        grad[k] += cj * h[(cb, ra)].re;
-                        grad[k + 1] -= cj * h[(cb, ra)].im;
-                        k += 2;
-                    }
-                }
+                tri_grad(&h, &sc.a[i], cj, &mut grad.as_mut_slice()[k..]);
+                k += n * n;
             } else {
                 let a: f64 = rr.clone().map(|q| (pj[q].conj() * u[q]).re).sum();
                 let bb: f64 = cc.clone().map(|q| (r[q].conj() * vj[q]).re).sum();
@@ -164,15 +185,17 @@ fn surrogate(
                         - vj[rr.start + a] * u[rr.start + c].conj())
                         * J
                 };
+                // Ĝ = gs·G' with G' the parameters: the chain rule's factor gs.
+                let cg = cj * gs;
                 for a in 0..n {
-                    grad[kg + a] += cj * kk(a, a).re;
+                    grad[kg + a] += cg * kk(a, a).re;
                 }
                 let mut q = kg + n;
                 for a in 0..n {
                     for c in a + 1..n {
                         let kba = kk(c, a);
-                        grad[q] += cj * 2.0 * kba.re;
-                        grad[q + 1] -= cj * 2.0 * kba.im;
+                        grad[q] += cg * 2.0 * kba.re;
+                        grad[q + 1] -= cg * 2.0 * kba.im;
                         q += 2;
                     }
                 }
@@ -190,13 +213,14 @@ fn bfgs(
     m: &DMatrix<Complex64>,
     mut v: DVector<f64>,
     nd: usize,
+    gs: f64,
     t: f64,
     lref: f64,
     iters: usize,
     best: &mut (f64, DVector<f64>),
 ) {
     let n = v.len();
-    let Some((mut f, mut g, lm)) = surrogate(s, m, &v, nd, t, lref) else {
+    let Some((mut f, mut g, lm)) = surrogate(s, m, &v, nd, gs, t, lref) else {
         return;
     };
     if lm < best.0 {
@@ -219,7 +243,7 @@ fn bfgs(
         let mut accepted = None;
         for _ in 0..50 {
             let vn = &v + &dir * alpha;
-            if let Some((fnew, gnew, lm)) = surrogate(s, m, &vn, nd, t, lref) {
+            if let Some((fnew, gnew, lm)) = surrogate(s, m, &vn, nd, gs, t, lref) {
                 if lm < best.0 {
                     *best = (lm, vn.clone());
                 }
@@ -230,9 +254,29 @@ fn bfgs(
             }
             alpha *= 0.5;
         }
-        let Some((vn, fnew, gnew)) = accepted else {
+        let Some((mut vn, mut fnew, mut gnew)) = accepted else {
             break;
         };
+        if alpha == 1.0 {
+            // The full step was accepted at once: extrapolate while the decrease continues
+            // (G may have to grow without bound, e.g. μ = 0 for a non-real scalar).
+            // Capped at a change of 30 in any log-scaling: far enough for any practical D.
+            let dn = dir.amax();
+            while alpha * dn < 15.0 {
+                alpha *= 2.0;
+                let vt = &v + &dir * alpha;
+                let Some((ft, gt, lm)) = surrogate(s, m, &vt, nd, gs, t, lref) else {
+                    break;
+                };
+                if lm < best.0 {
+                    *best = (lm, vt.clone());
+                }
+                if !(ft < fnew && ft <= f + 1e-4 * alpha * slope) {
+                    break;
+                }
+                (vn, fnew, gnew) = (vt, ft, gt);
+            }
+        }
         let sv = &vn - &v;
         let yv = &gnew - &g;
         let sy = sv.dot(&yv);
@@ -266,22 +310,24 @@ pub(super) fn mixed_upper(m: &DMatrix<Complex64>, s: &BlockStructure) -> Result<
     let ng = g_params(s);
     let mut v = DVector::zeros(nd + ng);
     v.rows_mut(0, nd).copy_from(&dv);
-    let l0 = lam_max(s, m, &v, nd).unwrap_or(f64::INFINITY);
+    // Ĝ is optimized as gs·G' with gs = σ̄ at the start, so that G' is dimensionless and the
+    // result does not depend on the scale of M (λ and Ĝ scale as |M|² and |M|).
+    let l0 = lam_max(s, m, &v, nd, 1.0).unwrap_or(f64::INFINITY);
+    let gs = if l0.is_finite() && l0 > 0.0 {
+        l0.sqrt()
+    } else {
+        1.0
+    };
     let mut best = (l0, v);
-    let iters = 30 + 10 * (nd + ng);
+    let iters = 200 + 20 * (nd + ng);
     let mut t = 4.0;
     while t <= 1.1e11 && best.0 > 0.0 {
         let lref = best.0.max(1e-300);
-        let before = best.0;
         // Each stage starts from the best point seen (by the true λ_max).
-        bfgs(s, m, best.1.clone(), nd, t, lref, iters, &mut best);
-        // Past t ~ 1e4 a stage that gains nothing relative to 1e-13 ends the continuation.
-        if t > 1e4 && before - best.0 <= 1e-13 * before.abs() {
-            break;
-        }
+        bfgs(s, m, best.1.clone(), nd, gs, t, lref, iters, &mut best);
         t *= 8.0;
     }
-    finish_mixed(m, s, &best.1, nd)
+    finish_mixed(m, s, &best.1, nd, gs)
 }
 
 /// D (Hermitian PD blocks, normalized), Ĝ in the matching coordinates, and the value
@@ -291,9 +337,10 @@ fn finish_mixed(
     s: &BlockStructure,
     v: &DVector<f64>,
     nd: usize,
+    gs: f64,
 ) -> Result<MuUpper> {
     let sc = Scaling::from_vec(s, &v.rows(0, nd).into_owned());
-    let mut g = g_matrix(s, &v.as_slice()[nd..]);
+    let mut g = g_matrix(s, &v.as_slice()[nd..]) * Complex64::new(gs, 0.0);
     // The optimizer's factor Aᵢ = Uᵢ Pᵢ (polar, Pᵢ = (AᵢᴴAᵢ)^{1/2} returned); X_A = U X_P Uᴴ,
     // so Ĝ for P is Uᴴ Ĝ U on each matrix block.
     for (i, b) in s.blocks().iter().enumerate() {
@@ -305,7 +352,9 @@ fn finish_mixed(
             };
             let u = a * pinv;
             let rr = s.rows_of(i);
-            let gi = g.view((rr.start, rr.start), (rr.len(), rr.len())).into_owned();
+            let gi = g
+                .view((rr.start, rr.start), (rr.len(), rr.len()))
+                .into_owned();
             let gt = u.adjoint() * gi * &u;
             g.view_mut((rr.start, rr.start), (rr.len(), rr.len()))
                 .copy_from(&gt);
@@ -318,11 +367,55 @@ fn finish_mixed(
         why: "the optimized D is singular (M too badly scaled)".into(),
     })?;
     let x = &dl * m * dri;
-    let lmax = h_of(&x, &g).symmetric_eigenvalues().max();
+    let ev = h_of(&x, &g).symmetric_eigenvalues();
+    let lmax = ev.max();
+    if !(lmax.is_finite() && ev.iter().all(|l| l.is_finite())) {
+        return Err(Error::Argument {
+            what: "scaling".into(),
+            why: "the optimized D, G overflow when applied to M (M too badly scaled)".into(),
+        });
+    }
     Ok(MuUpper {
         value: lmax.max(0.0).sqrt(),
         d: dl,
         d_right: dr,
         g: Some(g),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The analytic gradient of F_t against central differences (every parameter kind:
+    /// log d, triangular A, G).
+    #[test]
+    fn surrogate_gradient_matches_differences() {
+        let s = BlockStructure::from_blk(&[[-2, 0], [1, 1], [-1, 0]]).unwrap();
+        let m = DMatrix::from_fn(4, 4, |i, j| {
+            Complex64::new(
+                ((i * 5 + j * 3) % 7) as f64 / 3.0 - 1.0,
+                ((i + 3 * j) % 5) as f64 / 2.0 - 1.0,
+            )
+        });
+        let nd = Scaling::identity(&s).to_vec(&s).len();
+        let n = nd + g_params(&s);
+        let v = DVector::from_fn(n, |i, _| 0.1 * ((i * 7 % 5) as f64 - 2.0));
+        let (_, g, _) = surrogate(&s, &m, &v, nd, 1.7, 8.0, 3.0).unwrap();
+        for k in 0..n {
+            let h = 1e-6;
+            let mut vp = v.clone();
+            vp[k] += h;
+            let mut vm = v.clone();
+            vm[k] -= h;
+            let fp = surrogate(&s, &m, &vp, nd, 1.7, 8.0, 3.0).unwrap().0;
+            let fm = surrogate(&s, &m, &vm, nd, 1.7, 8.0, 3.0).unwrap().0;
+            let fd = (fp - fm) / (2.0 * h);
+            assert!(
+                (fd - g[k]).abs() <= 1e-6 * (1.0 + fd.abs()),
+                "param {k}: {} vs {fd}",
+                g[k]
+            );
+        }
+    }
 }
