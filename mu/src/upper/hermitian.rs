@@ -55,9 +55,7 @@ fn tridiagonal(h: &DMatrix<Complex64>) -> (Vec<f64>, Vec<f64>) {
             Complex64::new(1.0, 0.0)
         };
         // v = x + φ‖x‖e₁ (no cancellation), H = I − τ v vᴴ with τ = 2/‖v‖².
-        for i in 0..m {
-            v[i] = a[col + i];
-        }
+        v[..m].copy_from_slice(&a[col..col + m]);
         v[0] += ph * alpha;
         let vn2: f64 = v[..m].iter().map(|z| z.norm_sqr()).sum();
         let tau = 2.0 / vn2;
