@@ -25,6 +25,7 @@
 use nalgebra::{DMatrix, DVector, SVD, SymmetricEigen};
 use num_complex::Complex64;
 
+use crate::lower::sigma_max;
 use crate::structure::{Block, BlockStructure};
 use crate::{Error, Result};
 
@@ -41,7 +42,15 @@ pub struct MuUpper {
     pub d: DMatrix<Complex64>,
     /// The right scaling (acting on M's columns); equal to `d` when every block is square.
     pub d_right: DMatrix<Complex64>,
+    /// The G scaling of the mixed bound (structures with repeated real blocks, M square):
+    /// Hermitian, nonzero only on the real blocks, in the scaled coordinates, so that
+    /// `value² = max(0, λ_max(XᴴX + j(G X − Xᴴ G)))` with X = d · M · d_right⁻¹. `None` for
+    /// complex structures (and for real blocks treated as complex, see [`mu_upper`]).
+    pub g: Option<DMatrix<Complex64>>,
 }
+
+pub(crate) mod hermitian;
+mod mixed;
 
 /// Block diagonal scalings being optimized.
 #[derive(Clone)]
@@ -50,6 +59,12 @@ struct Scaling {
     logd: Vec<f64>,
     /// Per block: Aᵢ (repeated) — empty for full.
     a: Vec<DMatrix<Complex64>>,
+}
+
+/// True for a block whose scaling is a matrix Aᵢ (a repeated scalar of size ≥ 2); the others
+/// (full blocks, 1×1 scalars) carry one log dᵢ.
+fn is_mat(b: &Block) -> bool {
+    b.is_repeated() && b.shape().0 > 1
 }
 
 fn c(re: f64) -> Complex64 {
@@ -61,12 +76,9 @@ impl Scaling {
         let a = s
             .blocks()
             .iter()
-            .map(|b| match b {
-                Block::Full { .. } => DMatrix::zeros(0, 0),
-                _ => {
-                    let k = b.shape().0;
-                    DMatrix::identity(k, k)
-                }
+            .map(|b| {
+                let k = if is_mat(b) { b.shape().0 } else { 0 };
+                DMatrix::identity(k, k)
             })
             .collect();
         Self {
@@ -78,9 +90,12 @@ impl Scaling {
     fn nparams(s: &BlockStructure) -> usize {
         s.blocks()
             .iter()
-            .map(|b| match b {
-                Block::Full { .. } => 1,
-                _ => 2 * b.shape().0 * b.shape().0,
+            .map(|b| {
+                if is_mat(b) {
+                    b.shape().0 * b.shape().0
+                } else {
+                    1
+                }
             })
             .sum()
     }
@@ -88,10 +103,21 @@ impl Scaling {
     fn to_vec(&self, s: &BlockStructure) -> DVector<f64> {
         let mut v = Vec::with_capacity(Self::nparams(s));
         for (i, b) in s.blocks().iter().enumerate() {
-            if b.is_repeated() {
-                for z in self.a[i].iter() {
-                    v.push(z.re);
-                    v.push(z.im);
+            if is_mat(b) {
+                // Aᵢ upper triangular with a positive diagonal (a Cholesky factor of DᵢᴴDᵢ:
+                // every Hermitian PD scaling has one, and no unitary factor is left to make
+                // the optimizer's Hessian singular): log of the diagonal, then the strict
+                // upper entries (re, im), column by column.
+                let a = &self.a[i];
+                for cb in 0..a.ncols() {
+                    for ra in 0..=cb {
+                        if ra == cb {
+                            v.push(a[(ra, cb)].re.max(1e-300).ln());
+                        } else {
+                            v.push(a[(ra, cb)].re);
+                            v.push(a[(ra, cb)].im);
+                        }
+                    }
                 }
             } else {
                 v.push(self.logd[i]);
@@ -104,10 +130,19 @@ impl Scaling {
         let mut out = Self::identity(s);
         let mut p = 0;
         for (i, b) in s.blocks().iter().enumerate() {
-            if b.is_repeated() {
-                for z in out.a[i].iter_mut() {
-                    *z = Complex64::new(v[p], v[p + 1]);
-                    p += 2;
+            if is_mat(b) {
+                let a = &mut out.a[i];
+                a.fill(Complex64::new(0.0, 0.0));
+                for cb in 0..a.ncols() {
+                    for ra in 0..=cb {
+                        if ra == cb {
+                            a[(ra, cb)] = c(v[p].exp());
+                            p += 1;
+                        } else {
+                            a[(ra, cb)] = Complex64::new(v[p], v[p + 1]);
+                            p += 2;
+                        }
+                    }
                 }
             } else {
                 out.logd[i] = v[p];
@@ -122,7 +157,7 @@ impl Scaling {
         let mut x = m.clone();
         for (i, b) in s.blocks().iter().enumerate() {
             let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-            if b.is_repeated() {
+            if is_mat(b) {
                 let a = &self.a[i];
                 let ainv = a.clone().try_inverse()?;
                 let rows = a * x.rows(rr.start, rr.len());
@@ -149,7 +184,7 @@ impl Scaling {
         let mut dr = DMatrix::zeros(q, q);
         for (i, b) in s.blocks().iter().enumerate() {
             let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-            if b.is_repeated() {
+            if is_mat(b) {
                 let h = hermitian_sqrt(&(self.a[i].adjoint() * &self.a[i]));
                 dl.view_mut((rr.start, rr.start), (rr.len(), rr.len()))
                     .copy_from(&h);
@@ -169,6 +204,26 @@ impl Scaling {
     }
 }
 
+/// Adds `wgt ×` the gradient of Re tr(dA·A⁻¹W) = Re tr(dA·h) (h = A⁻¹W) with respect to the
+/// triangular parameters of A (`Scaling::to_vec`) into `g`: ∂/∂Re A(r,c) = Re h(c,r),
+/// ∂/∂Im A(r,c) = −Im h(c,r), and ∂/∂log A(r,r) = A(r,r)·Re h(r,r).
+fn tri_grad(h: &DMatrix<Complex64>, a: &DMatrix<Complex64>, wgt: f64, g: &mut [f64]) {
+    let mut p = 0;
+    for cb in 0..a.ncols() {
+        for ra in 0..=cb {
+            let hba = h[(cb, ra)];
+            if ra == cb {
+                g[p] += wgt * a[(ra, ra)].re * hba.re;
+                p += 1;
+            } else {
+                g[p] += wgt * hba.re;
+                g[p + 1] -= wgt * hba.im;
+                p += 2;
+            }
+        }
+    }
+}
+
 /// (AᴴA)^{1/2} for Hermitian PSD input, by the Hermitian eigendecomposition.
 fn hermitian_sqrt(h: &DMatrix<Complex64>) -> DMatrix<Complex64> {
     let hs = (h + h.adjoint()) * c(0.5);
@@ -179,13 +234,6 @@ fn hermitian_sqrt(h: &DMatrix<Complex64>) -> DMatrix<Complex64> {
         }
         None => hs,
     }
-}
-
-/// Largest singular value (∞ if the SVD fails, which only happens for non-finite input).
-pub(crate) fn sigma_max(x: &DMatrix<Complex64>) -> f64 {
-    SVD::try_new(x.clone(), false, false, SVD_EPS, MAX_SWEEPS)
-        .map(|s| s.singular_values.max())
-        .unwrap_or(f64::INFINITY)
 }
 
 /// F_t and its gradient; also returns σ̄ at the point.
@@ -213,7 +261,7 @@ fn surrogate(
     let mut p = 0;
     for (i, b) in s.blocks().iter().enumerate() {
         let (rr, cc) = (s.rows_of(i), s.cols_of(i));
-        if b.is_repeated() {
+        if is_mat(b) {
             let k = rr.len();
             // W = Σ w_j (u_j u_jᴴ − v_j v_jᴴ) restricted to the block.
             let mut wm = DMatrix::<Complex64>::zeros(k, k);
@@ -227,15 +275,8 @@ fn surrogate(
             }
             let ainv = sc.a[i].clone().try_inverse()?;
             let h = ainv * wm;
-            // Column-major, the order of `DMatrix::iter` in `to_vec`/`from_vec`.
-            for cb in 0..k {
-                for ra in 0..k {
-                    let hba = h[(cb, ra)];
-                    g[p] = hba.re;
-                    g[p + 1] = -hba.im;
-                    p += 2;
-                }
-            }
+            tri_grad(&h, &sc.a[i], 1.0, &mut g.as_mut_slice()[p..]);
+            p += k * k;
         } else {
             let mut gi = 0.0;
             for (j, &wj) in w.iter().enumerate() {
@@ -280,7 +321,7 @@ fn osborne(s: &BlockStructure, m: &DMatrix<Complex64>, sc: &mut Scaling) {
                 // Gauss–Seidel would re-evaluate X; Jacobi on the current X is enough here.
                 let step = 0.25 * (cn / rn).ln();
                 moved = moved.max(step.abs());
-                if s.blocks()[i].is_repeated() {
+                if is_mat(&s.blocks()[i]) {
                     sc.a[i] *= c(step.exp());
                 } else {
                     sc.logd[i] += step;
@@ -364,8 +405,9 @@ fn bfgs(
 
 /// The D-scaled upper bound μ_Δ(M) ≤ σ̄(D M D⁻¹), minimized over D commuting with Δ.
 ///
-/// Repeated real blocks are treated as repeated complex ones (no G-scaling yet): the value is
-/// still an upper bound for the real structure, but may be conservative.
+/// With repeated real blocks (and all blocks square) the bound is the mixed D,G bound of
+/// Fan–Tits–Doyle ([`MuUpper::g`] holds G; module `upper::mixed`); with a non-square full
+/// block next to real ones, the real blocks are treated as complex (valid, maybe conservative).
 ///
 /// # Errors
 /// [`Error::Dimension`] or [`Error::Argument`] if `m` does not fit `structure` or is not
@@ -389,7 +431,35 @@ fn bfgs(
 /// Reference: module documentation (Doyle 1982; Packard & Doyle 1993; Fan, Tits & Doyle 1991).
 pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<MuUpper> {
     structure.check(m)?;
-    let s = structure;
+    upper_from(m, structure, None)
+}
+
+/// True if every block's scaling is a scalar dᵢ·I (full blocks and 1×1 repeated scalars).
+pub(crate) fn scalar_scalings(s: &BlockStructure) -> bool {
+    s.blocks()
+        .iter()
+        .all(|b| !b.is_repeated() || b.shape().0 == 1)
+}
+
+/// The D-scaled bound at scalar scalings `d` (one per block; [`scalar_scalings`] must hold).
+pub(crate) fn upper_at(m: &DMatrix<Complex64>, s: &BlockStructure, d: &[f64]) -> Option<MuUpper> {
+    let sc = Scaling {
+        logd: d.iter().map(|x| x.ln()).collect(),
+        a: vec![DMatrix::zeros(0, 0); s.len()],
+    };
+    finish(m, s, &sc).ok()
+}
+
+/// The optimizer of [`mu_upper`], started from the better of Osborne balancing and `init`
+/// (scalar scalings, one per block, e.g. read off a power-iteration point).
+pub(crate) fn upper_from(
+    m: &DMatrix<Complex64>,
+    s: &BlockStructure,
+    init: Option<&[f64]>,
+) -> Result<MuUpper> {
+    if s.has_real() && s.blocks().iter().all(|b| b.shape().0 == b.shape().1) {
+        return mixed::mixed_upper(m, s);
+    }
     let mut sc = Scaling::identity(s);
     // Single full block: μ = σ̄(M), D = I. Single repeated scalar: μ = ρ(M), reached by the
     // eigenvector scaling D = V⁻¹ (D M D⁻¹ = Λ) when M is diagonalizable.
@@ -409,11 +479,24 @@ pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<Mu
         }
     } else if s.len() > 1 {
         osborne(s, m, &mut sc);
+        let eval = |sc: &Scaling| {
+            sc.apply(s, m)
+                .map(|x| sigma_max(&x))
+                .unwrap_or(f64::INFINITY)
+        };
+        let mut s0 = eval(&sc);
+        if let Some(d) = init.filter(|d| d.len() == s.len() && scalar_scalings(s)) {
+            let cand = Scaling {
+                logd: d.iter().map(|x| x.ln()).collect(),
+                a: sc.a.clone(),
+            };
+            let s1 = eval(&cand);
+            if s1 < s0 {
+                sc = cand;
+                s0 = s1;
+            }
+        }
         let mut v = sc.to_vec(s);
-        let s0 = sc
-            .apply(s, m)
-            .map(|x| sigma_max(&x))
-            .unwrap_or(f64::INFINITY);
         let mut best = (s0, v.clone());
         let np = v.len();
         let iters = 20 + 10 * np;
@@ -422,7 +505,11 @@ pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<Mu
         }
         sc = Scaling::from_vec(s, &best.1);
     }
-    // Normalize the scaling: the last block's scalar level 1.
+    finish(m, s, &sc)
+}
+
+/// Normalizes the scaling (last block's level 1) and evaluates σ̄(D M D_r⁻¹) at it.
+fn finish(m: &DMatrix<Complex64>, s: &BlockStructure, sc: &Scaling) -> Result<MuUpper> {
     let (dl, dr) = sc.matrices(s);
     let (dl, dr) = normalize(dl, dr);
     let dri = dr.clone().try_inverse().ok_or_else(|| Error::Argument {
@@ -434,6 +521,7 @@ pub fn mu_upper(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<Mu
         value,
         d: dl,
         d_right: dr,
+        g: None,
     })
 }
 
