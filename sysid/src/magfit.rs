@@ -41,6 +41,9 @@ use robctl_lti::StateSpace;
 use crate::fit::validate;
 use crate::{Error, Result};
 
+mod lp;
+mod minimax;
+
 /// How the magnitude data are to be matched.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MagFitMode {
@@ -145,6 +148,9 @@ impl Params {
 
 /// Largest number of points the iterations run on (see [`Data::binned`]).
 const WORK_POINTS: usize = 400;
+
+/// Linear programs per minimax fit (each one a trust-region step, see [`minimax`]).
+const MINIMAX_STEPS: usize = 100;
 
 /// A candidate evaluated on all points.
 struct Finished {
@@ -282,21 +288,36 @@ impl Data {
             .sum()
     }
 
-    /// Keeps frequencies within two decades of the band and dampings in [0.005, 50].
-    fn clamp(&self, p: &mut Params) {
+    /// Box of the parameters: frequencies within two decades of the band, dampings in
+    /// [0.005, 50], the gain free.
+    fn bounds(&self, p: &Params) -> (Vec<f64>, Vec<f64>) {
         let (wlo, whi) = ((self.lo / 100.0).ln(), (self.hi * 100.0).ln());
         let (zlo, zhi) = (0.005_f64.ln(), 50.0_f64.ln());
+        let mut lo = vec![f64::NEG_INFINITY; p.th.len()];
+        let mut hi = vec![f64::INFINITY; p.th.len()];
         for b in 0..p.nbq {
             let o = 1 + 4 * b;
-            p.th[o] = p.th[o].clamp(wlo, whi);
-            p.th[o + 1] = p.th[o + 1].clamp(zlo, zhi);
-            p.th[o + 2] = p.th[o + 2].clamp(wlo, whi);
-            p.th[o + 3] = p.th[o + 3].clamp(zlo, zhi);
+            for (d, (l, h)) in [(wlo, whi), (zlo, zhi), (wlo, whi), (zlo, zhi)]
+                .into_iter()
+                .enumerate()
+            {
+                lo[o + d] = l;
+                hi[o + d] = h;
+            }
         }
         if p.first {
             let o = 1 + 4 * p.nbq;
-            p.th[o] = p.th[o].clamp(wlo, whi);
-            p.th[o + 1] = p.th[o + 1].clamp(wlo, whi);
+            lo[o..o + 2].fill(wlo);
+            hi[o..o + 2].fill(whi);
+        }
+        (lo, hi)
+    }
+
+    /// Projects `p` into [`Data::bounds`].
+    fn clamp(&self, p: &mut Params) {
+        let (lo, hi) = self.bounds(p);
+        for (t, (l, h)) in p.th.iter_mut().zip(lo.iter().zip(&hi)) {
+            *t = t.clamp(*l, *h);
         }
     }
 
@@ -665,6 +686,10 @@ pub fn fit_magnitude(w: &[f64], mag: &[f64], opt: &MagFitOptions) -> Result<MagF
     let mut met = false;
     for n in 0..=max_order {
         let par = n % 2;
+        if min_order == max_order && par != max_order % 2 {
+            // A fixed order needs only the chain of its own parity.
+            continue;
+        }
         let p = match chain[par].take() {
             None => data.base(par == 1, penalty, it).0,
             Some(prev) => data.add_biquad(&prev, penalty, it).0,
@@ -675,47 +700,11 @@ pub fn fit_magnitude(w: &[f64], mag: &[f64], opt: &MagFitOptions) -> Result<MagF
         }
         let mut cand = finish(p.clone());
         if upper {
-            // Penalty continuation towards the minimax upper bound: the shifted error range
-            // shrinks as under-bounding costs more; keep the best of the warm-started fits.
-            let mut q = p;
-            for mult in [8.0, 64.0, 512.0] {
-                q = data.lm(q, penalty * mult, it).0;
-                let c = finish(q.clone());
-                if c.max < cand.max {
-                    cand = c;
-                }
-            }
-            // Lawson's reweighting towards the minimax fit (C. L. Lawson, PhD thesis, UCLA
-            // 1961; Rice & Usow, Math. Comp. 22 (1968) 118–127): the error range, which the
-            // gain shift turns into the bound's excess, shrinks as the weights grow where
-            // |e − centre| is large.
-            let mut lw = data.clone();
-            let mut r = cand.p.clone();
-            for _ in 0..8 {
-                let e = lw.errors(&r);
-                let (lo, hi) = e
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                        (a.min(x), b.max(x))
-                    });
-                let mid = 0.5 * (lo + hi);
-                let mut total = 0.0;
-                for (vk, ek) in lw.v.iter_mut().zip(&e) {
-                    *vk *= (ek - mid)
-                        .abs()
-                        .max(1e-3 * (hi - lo))
-                        .max(f64::MIN_POSITIVE);
-                    total += *vk;
-                }
-                if !(total.is_finite() && total > 0.0) {
-                    break;
-                }
-                lw.v.iter_mut().for_each(|x| *x /= total);
-                r = lw.lm(r, 1.0, it).0;
-                let c = finish(r.clone());
-                if c.max < cand.max {
-                    cand = c;
-                }
+            // The minimax fit from the least-squares start: its error range is the bound's
+            // excess after the gain shift.
+            let c = finish(minimax::minimax(&full, p, MINIMAX_STEPS));
+            if c.max < cand.max {
+                cand = c;
             }
         }
         tried.push((n, cand.max));
