@@ -210,11 +210,8 @@ mod tests {
     #[test]
     fn box_bounded_minimum() {
         // min −z0 − 2 z1 s.t. z0 + z1 ≤ 4, z0 ≤ 3, z1 ≤ 3, −z0 ≤ 0, −z1 ≤ 0: z = (1, 3).
-        let g = DMatrix::from_row_slice(
-            5,
-            2,
-            &[1.0, 1.0, 1.0, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0, -1.0],
-        );
+        let g =
+            DMatrix::from_row_slice(5, 2, &[1.0, 1.0, 1.0, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0, -1.0]);
         let s = solve(&g, &[4.0, 3.0, 3.0, 0.0, 0.0], &[-1.0, -2.0]).unwrap();
         assert!((s.z[0] - 1.0).abs() < 1e-12 && (s.z[1] - 3.0).abs() < 1e-12);
     }

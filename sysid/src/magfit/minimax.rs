@@ -85,7 +85,7 @@ pub(super) fn minimax(data: &Data, mut p: Params, max_iter: usize) -> Params {
             break;
         };
         let pred = f - sol.z[np];
-        if !(pred > 1e-10 * f.max(1e-300)) {
+        if pred.is_nan() || pred <= 1e-10 * f.max(1e-300) {
             break;
         }
         let mut q = p.clone();
@@ -99,7 +99,10 @@ pub(super) fn minimax(data: &Data, mut p: Params, max_iter: usize) -> Params {
         let fq = max_abs(&eq);
         let rho = (f - fq) / pred;
         if std::env::var("MAGFIT_DEBUG").is_ok() {
-            eprintln!("slp m {} f {f:.5} pred {pred:.3e} fq {fq:.5} rho {rho:.3} lam {lambda:.3e} hmax {hmax:.3e}", rows.len());
+            eprintln!(
+                "slp m {} f {f:.5} pred {pred:.3e} fq {fq:.5} rho {rho:.3} lam {lambda:.3e} hmax {hmax:.3e}",
+                rows.len()
+            );
         }
         if rho > 1e-2 && fq.is_finite() {
             p = q;
