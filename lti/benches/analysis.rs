@@ -5,6 +5,8 @@
 //! `cargo bench -p robctl-lti --bench analysis -- --warm-up-time 1 --measurement-time 2`
 #![allow(clippy::unwrap_used)] // Bench code.
 
+mod common;
+use common::CpuTime;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
 use rand::{RngExt, SeedableRng};
@@ -30,7 +32,7 @@ fn random_stable(n: usize, seed: u64) -> StateSpace {
     StateSpace::new(a, b, c, d).unwrap()
 }
 
-fn bench(c: &mut Criterion) {
+fn bench(c: &mut Criterion<CpuTime>) {
     let mut group = c.benchmark_group("hinfnorm");
     group.sample_size(10);
     for n in [10, 50, 100, 200] {
@@ -51,5 +53,9 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(CpuTime);
+    targets = bench
+}
 criterion_main!(benches);

@@ -1,9 +1,11 @@
-//! Benchmarks of the matrix-equation kernels at n = 10, 50, 100, 200 (m = 2), on random
+//! Benchmarks of the matrix-equation kernels at n = 10, 50, 100, 200 (and 400 for schur, lyap; m = 2), on random
 //! stable (lyap, dlyap) and generic (care, dare) problems, as in `shared/peers/TIMINGS.md`.
 //!
 //! Run briefly: `cargo bench -p robctl-lti --bench equations -- --warm-up-time 1 --measurement-time 2`.
 #![allow(clippy::unwrap_used)] // Test and bench code: a panic is a failure report.
 
+mod common;
+use common::CpuTime;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
 use robctl_lti::{CareOptions, RealSchur, care, dare, dlyap, lyap};
@@ -28,9 +30,10 @@ fn stable(n: usize, seed: u64) -> DMatrix<f64> {
 
 const SIZES: [usize; 4] = [10, 50, 100, 200];
 
-fn bench(c: &mut Criterion) {
+fn bench(c: &mut Criterion<CpuTime>) {
     let mut g = c.benchmark_group("schur");
-    for &n in &SIZES {
+    g.sample_size(10);
+    for &n in &[10, 50, 100, 200, 400] {
         let a = random(n, n, 1);
         g.bench_with_input(BenchmarkId::from_parameter(n), &a, |bch, a| {
             bch.iter(|| RealSchur::new(black_box(a)).unwrap())
@@ -38,7 +41,8 @@ fn bench(c: &mut Criterion) {
     }
     g.finish();
     let mut g = c.benchmark_group("lyap");
-    for &n in &SIZES {
+    g.sample_size(10);
+    for &n in &[10, 50, 100, 200, 400] {
         let a = stable(n, 2);
         let q = DMatrix::identity(n, n);
         g.bench_with_input(BenchmarkId::from_parameter(n), &(a, q), |bch, (a, q)| {
@@ -87,5 +91,9 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(CpuTime);
+    targets = bench
+}
 criterion_main!(benches);

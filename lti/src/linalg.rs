@@ -2,18 +2,26 @@
 //!
 //! Public signatures of every robctl crate use nalgebra's `DMatrix`; faer is used inside,
 //! where it is faster or offers what nalgebra lacks (QZ, fast SVD and eigenvectors), and only
-//! through the functions of this module. Architecture invariant: no faer type appears in a
-//! public signature; other modules convert through `to_faer`-style helpers kept here.
+//! through the functions of this module. The real Schur form and the eigenvalues are our own
+//! Francis QR (submodule `hqr`), on faer's blocked Hessenberg reduction (`hessenberg`).
+//! Architecture invariant: no faer type appears in a public signature; other modules convert
+//! through `to_faer`-style helpers kept here.
 
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-/// Eigenvalues of a real square matrix (unordered), by faer's real Schur decomposition.
+mod hessenberg;
+mod hqr;
+
+/// Eigenvalues of a real square matrix (unordered), by Householder reduction to Hessenberg
+/// form and the Francis double-shift QR iteration without accumulating the Schur form
+/// (LAPACK `dhseqr` with `JOB = 'E'`, here its `dlahqr` kernel); faer's eigenvalue solver is
+/// the fallback should the iteration not converge.
 ///
 /// # Errors
-/// [`Error::Dimension`] when `a` is not square, [`Error::NoConvergence`] when the QR
-/// iteration fails.
+/// [`Error::Dimension`] when `a` is not square, [`Error::NonFinite`] for NaN/∞ entries,
+/// [`Error::NoConvergence`] when the QR iteration fails.
 ///
 /// # Example
 /// ```
@@ -24,6 +32,9 @@ use num_complex::Complex64;
 /// assert!((re[0] + 2.0).abs() < 1e-12 && (re[1] + 1.0).abs() < 1e-12);
 /// # Ok::<(), robctl_lti::Error>(())
 /// ```
+///
+/// # References
+/// LAPACK `dgehrd`, `dlahqr`; see the submodules `hessenberg` and `hqr` for the papers.
 pub fn eigvals(a: &DMatrix<f64>) -> Result<Vec<Complex64>> {
     if a.nrows() != a.ncols() {
         return Err(Error::Dimension {
@@ -32,13 +43,24 @@ pub fn eigvals(a: &DMatrix<f64>) -> Result<Vec<Complex64>> {
             found: format!("{}×{}", a.nrows(), a.ncols()),
         });
     }
-    if a.nrows() == 0 {
+    crate::error::check_finite("A (eigvals)", a)?;
+    let n = a.nrows();
+    if n == 0 {
         return Ok(Vec::new());
     }
-    let fa = to_faer(a);
-    let ev = fa.eigenvalues().map_err(|_| Error::NoConvergence {
-        routine: "eigvals (real Schur QR iteration)".into(),
-        iterations: 30 * a.nrows(),
+    let (mut h, _) = hessenberg::hessenberg_reduce(a, false);
+    if let Ok((wr, wi)) = hqr::lahqr(h.as_mut_slice(), n, false, None) {
+        if wr.iter().chain(&wi).all(|x| x.is_finite()) {
+            return Ok(wr
+                .into_iter()
+                .zip(wi)
+                .map(|(re, im)| Complex64::new(re, im))
+                .collect());
+        }
+    }
+    let ev = to_faer(a).eigenvalues().map_err(|_| Error::NoConvergence {
+        routine: "eigvals (Francis QR, then faer's multishift QR)".into(),
+        iterations: 30 * n.max(10),
     })?;
     Ok(ev.into_iter().map(|z| Complex64::new(z.re, z.im)).collect())
 }
@@ -54,20 +76,37 @@ pub(crate) fn from_faer(a: faer::MatRef<'_, f64>) -> DMatrix<f64> {
     DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
 }
 
-/// Real Schur decomposition `A = Q T Qᵀ` (T upper quasi-triangular, Q orthogonal), unordered and
-/// with 2×2 blocks not yet standardized. Used by [`crate::RealSchur`], which standardizes
-/// and reorders. Backed by nalgebra's Francis double-shift QR (faer 0.24 keeps its real
-/// Schur form private).
+/// Real Schur decomposition `A = Q T Qᵀ` (T upper quasi-triangular, Q orthogonal), unordered.
+/// Used by [`crate::RealSchur`], which standardizes and reorders.
+///
+/// Householder Hessenberg reduction ([`hessenberg`]) and our Francis double-shift QR
+/// ([`hqr`], LAPACK `dlahqr`), which already leaves the 2×2 blocks standardized. Should it
+/// not converge, nalgebra's Francis QR is tried on the original matrix; if that fails too,
+/// the error is returned (never a partial form).
 pub(crate) fn real_schur_unordered(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
     let n = a.nrows();
+    if let Some(qt) = francis_schur(a) {
+        return Ok(qt);
+    }
     // 100 sweeps per eigenvalue is far above what the double-shift QR needs (≈ 2–4).
     let s = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 100 * n.max(1)).ok_or_else(
         || Error::NoConvergence {
-            routine: "real Schur (Francis double-shift QR)".into(),
+            routine: "real Schur (Francis double-shift QR, ours and nalgebra's)".into(),
             iterations: 100 * n.max(1),
         },
     )?;
     Ok(s.unpack())
+}
+
+/// Our real Schur form `(Q, T)`, or `None` when the QR iteration did not converge or
+/// produced non-finite numbers (overflow on badly scaled input).
+fn francis_schur(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+    let n = a.nrows();
+    let (mut t, q) = hessenberg::hessenberg_reduce(a, true);
+    let mut q = q?;
+    hqr::lahqr(t.as_mut_slice(), n, true, Some(q.as_mut_slice())).ok()?;
+    let finite = t.iter().chain(q.iter()).all(|x| x.is_finite());
+    finite.then_some((q, t))
 }
 
 /// LU solve `A X = B` with partial pivoting; `None` when `A` is exactly singular.
