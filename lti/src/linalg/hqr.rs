@@ -595,6 +595,61 @@ mod tests {
         assert_eq!(ev.len(), 2 * n);
     }
 
+    /// A random 6×6 Hamiltonian `[A, G; F, −Aᵀ]` (`G`, `F` symmetric) of the kind `hinfsyn`'s
+    /// CARE builds for 3-state plants, with exact zeros in the data (the shape of the plants
+    /// on which nalgebra's Francis QR stalled, see `robctl-hinf`'s rotated `care` retry).
+    fn sparse_hamiltonian(seed: u64) -> DMatrix<f64> {
+        let n = 3;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut x = || {
+            if rng.random_range(0..4) == 0 {
+                0.0
+            } else {
+                rng.random_range(-1.0..1.0)
+            }
+        };
+        let a = DMatrix::from_fn(n, n, |_, _| x());
+        let b = DMatrix::from_fn(n, 2, |_, _| x());
+        let c = DMatrix::from_fn(2, n, |_, _| x());
+        let gamma2 = 0.5;
+        // G = B diag(1, −1/γ²) Bᵀ (indefinite, as for the X∞ equation), F = −CᵀC.
+        let w = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, -1.0 / gamma2]));
+        let mut h = DMatrix::zeros(2 * n, 2 * n);
+        h.view_mut((0, 0), (n, n)).copy_from(&a);
+        h.view_mut((0, n), (n, n)).copy_from(&(-(&b * w * b.transpose())));
+        h.view_mut((n, 0), (n, n)).copy_from(&(-(c.transpose() * &c)));
+        h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+        h
+    }
+
+    /// Seeds below 20 000 on which nalgebra's Francis QR (ε, 600 sweeps) does not converge,
+    /// as printed by `sparse_hamiltonians_where_nalgebra_fails`; they are inputs, checked
+    /// here on every run together with the first 400 seeds.
+    const NALGEBRA_FAILS: [u64; 8] = [1789, 4288, 5525, 5940, 6079, 9129, 14664, 15216];
+
+    #[test]
+    fn sparse_hamiltonians() {
+        for seed in (0..400).chain(NALGEBRA_FAILS) {
+            check_schur(&sparse_hamiltonian(seed));
+        }
+    }
+
+    /// Diagnostic: counts the sparse Hamiltonians on which nalgebra's Francis QR fails and
+    /// checks ours on them (`--ignored --nocapture` prints the seeds).
+    #[test]
+    #[ignore = "diagnostic: 20 000 Schur forms against nalgebra's"]
+    fn sparse_hamiltonians_where_nalgebra_fails() {
+        let mut fails = Vec::new();
+        for seed in 0..20_000 {
+            let h = sparse_hamiltonian(seed);
+            if nalgebra::linalg::Schur::try_new(h.clone(), f64::EPSILON, 600).is_none() {
+                fails.push(seed);
+                check_schur(&h);
+            }
+        }
+        eprintln!("nalgebra's Schur failed on seeds {fails:?}; ours converged on all of them");
+    }
+
     #[test]
     fn deterministic_n100() {
         check_schur(&random(100, 100));
