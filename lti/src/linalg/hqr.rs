@@ -616,8 +616,10 @@ mod tests {
         let w = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, -1.0 / gamma2]));
         let mut h = DMatrix::zeros(2 * n, 2 * n);
         h.view_mut((0, 0), (n, n)).copy_from(&a);
-        h.view_mut((0, n), (n, n)).copy_from(&(-(&b * w * b.transpose())));
-        h.view_mut((n, 0), (n, n)).copy_from(&(-(c.transpose() * &c)));
+        h.view_mut((0, n), (n, n))
+            .copy_from(&(-(&b * w * b.transpose())));
+        h.view_mut((n, 0), (n, n))
+            .copy_from(&(-(c.transpose() * &c)));
         h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
         h
     }
