@@ -15,6 +15,7 @@ timing taken through this module.
 
 import ctypes
 import ctypes.util
+import os
 
 import numpy as np
 
@@ -31,6 +32,24 @@ def load():
         except OSError:
             continue
     return None
+
+
+def blas_name():
+    """Which BLAS the loaded libslicot resolved to (from /proc/self/maps), for the peer's
+    name: the timing of a SLICOT routine depends on it as much as on SLICOT."""
+    try:
+        with open("/proc/self/maps") as fh:
+            paths = {line.split()[-1] for line in fh if "libblas" in line or "openblas" in line}
+    except OSError:
+        return "BLAS unknown"
+    system = sorted(os.path.realpath(x) for x in paths if "site-packages" not in x and x.startswith("/"))
+    if not system:
+        return "BLAS unknown"
+    if any("openblas" in x for x in system):
+        return "system OpenBLAS"
+    if any("/blas/" in x for x in system):
+        return "Debian reference BLAS"
+    return os.path.basename(system[0])
 
 
 def _i(x):

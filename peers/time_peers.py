@@ -254,7 +254,7 @@ def peers_for(p, problem_dir):
         nr = p["nr"]
         lib = slicot_ctypes.load()
         lib_why = "Debian libslicot0 (SLICOT 5.0) not installed; run `cargo xtask peers --with-libslicot`"
-        lib_name = "libslicot 5.0 {} (ctypes; Debian reference BLAS)"
+        lib_name = "libslicot 5.0 {} (ctypes; " + (slicot_ctypes.blas_name() if lib else "not installed") + ")"
         if r == "hsvd":
             # slycot 0.7.1 does not wrap AB13AD; AB09AD with nr = n computes the same square-root
             # HSVs (and a minimal realization), control.hsvd forms two Gramians by SB03MD.
