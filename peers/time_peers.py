@@ -6,7 +6,8 @@ written by `cargo xtask peers` (target/peers/problems/*.json), by the method of
   (the parent sets them too); threadpoolctl reports what every loaded BLAS uses;
 * inputs are prepared outside the timed region; only the call is inside perf_counter();
 * one warm-up call, then at least 3 calls and at least PEERS_BUDGET seconds (default 1) of
-  calls; the median and the minimum are reported (calls over 5 s: 3 calls).
+  calls; the median and the minimum are reported (calls over 5*budget: 3 calls; a warm-up
+  call over 20 s: 1 timed call).
 
 Besides the timing, each record carries a "result" computed OUTSIDE the timed region from
 the peer's answer: residuals, leading Hankel singular values, the H-infinity norm of the
@@ -46,6 +47,7 @@ warnings.filterwarnings("ignore", message="sb03md uses a call signature")
 warnings.filterwarnings("ignore", category=UserWarning, module="slycot")
 
 BUDGET = float(os.environ.get("PEERS_BUDGET", "1.0"))
+SLOW_CALL_S = 20.0
 
 
 def blas_threads():
@@ -57,14 +59,17 @@ def blas_threads():
 
 def time_calls(f):
     """Median and minimum per call (seconds) and the number of timed calls."""
+    t_warm = time.perf_counter()
     f()  # warm-up
+    # A call longer than SLOW_CALL_S is timed once more only (as on the Rust side).
+    min_calls = 1 if time.perf_counter() - t_warm > SLOW_CALL_S else 3
     times = []
     t_start = time.perf_counter()
-    while len(times) < 3 or time.perf_counter() - t_start < BUDGET:
+    while len(times) < min_calls or time.perf_counter() - t_start < BUDGET:
         t0 = time.perf_counter()
         f()
         times.append(time.perf_counter() - t0)
-        if (len(times) >= 3 and sum(times) > 5.0 * BUDGET) or len(times) >= 1_000_000:
+        if (len(times) >= min_calls and sum(times) > 5.0 * BUDGET) or len(times) >= 1_000_000:
             break
     times.sort()
     return times[len(times) // 2], times[0], len(times)
@@ -150,7 +155,9 @@ def summarize(p, name, result):
             return {"gamma": float(gamma), "cl_norm": hinf_norm(acl, bcl, ccl, dcl),
                     "cl_max_re": float(np.max(np.linalg.eigvals(acl).real)), "k_order": int(ak.shape[0])}
         if r == "hsvd":
-            hsv = np.sort(np.asarray(result[-1] if isinstance(result, tuple) else result, dtype=float))[::-1]
+            # control.hsvd takes sqrt(eig(Wc Wo)), which can come back complex with rounding-level
+            # imaginary parts; the real parts are its values.
+            hsv = np.sort(np.real(np.asarray(result[-1] if isinstance(result, tuple) else result)))[::-1]
             return {"hsv": [float(x) for x in hsv[:5]]}
         if r in ("balred", "hankelmr"):
             nr, ar, br, cr, dr, hsv = result

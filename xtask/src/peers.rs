@@ -1,5 +1,5 @@
 //! `cargo xtask peers [--sizes 10,50,100] [--sizes hinfsyn=10,30] [--routines care,lyap]
-//! [--budget S] [--with-libslicot]`: per-call timings of robctl against its peers (SLICOT
+//! [--budget S] [--with-libslicot] [--report]`: per-call timings of robctl against its peers (SLICOT
 //! through slycot, scipy, python-control) on the same machine in the same run, by the method
 //! of `../shared/peers/README.md` ("Timing a robctl routine against its peer, fairly"):
 //!
@@ -13,7 +13,8 @@
 //! 3. single-threaded on both sides: `OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=MKL_NUM_THREADS=1`
 //!    in Python's environment before it starts (the script checks `threadpoolctl`), and
 //!    `RAYON_NUM_THREADS=1` for the Rust timing process (a child of this one);
-//! 4. warm-up, then the median (and minimum) of ≥ 3 calls and ≥ 1 s of calls;
+//! 4. warm-up, then the median (and minimum) of ≥ 3 calls and ≥ 1 s of calls (one timed
+//!    call when the warm-up took over 20 s);
 //! 5. only the call is timed (inputs prepared outside the timed region);
 //! 6. routine by routine, Python then Rust, alternating.
 //!
@@ -27,6 +28,10 @@
 //! report also lists what each side returned (γ and the independently computed closed-loop
 //! norm for hinfsyn, HSVs, reduction errors, H1 bins, Riccati residuals), so that a ratio is
 //! read only where both solved the same problem.
+//!
+//! `results.json` is rewritten after every routine with `"complete": false` (`true` once the
+//! run has finished), so an interrupted run keeps what it measured; `--report` prints the
+//! table of the given routines and sizes from that file without measuring anything.
 
 mod problems;
 mod rust_side;
@@ -109,7 +114,7 @@ fn plan(
 }
 
 const USAGE: &str = "usage: cargo xtask peers [--sizes 10,50] [--sizes hinfsyn=10,30] \
-    [--routines care,lyap] [--budget S] [--with-libslicot]";
+    [--routines care,lyap] [--budget S] [--with-libslicot] [--report]";
 
 /// True when the venv's Python imports every peer package.
 fn venv_ok(python: &Path) -> bool {
@@ -147,46 +152,13 @@ fn json_lines(bytes: &[u8]) -> Vec<Value> {
         .collect()
 }
 
-fn run(args: &[String]) -> Result<(), String> {
-    let mut common: Option<Vec<usize>> = None;
-    let mut per_routine: Vec<(String, Vec<usize>)> = Vec::new();
-    let mut routines: Vec<String> = ROUTINES.iter().map(|s| s.to_string()).collect();
-    let mut libslicot = false;
-    let mut budget = 1.0f64;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--sizes" => {
-                let v = it.next().ok_or("--sizes needs a list")?;
-                match v.split_once('=') {
-                    Some((r, list)) if ROUTINES.contains(&r) => {
-                        per_routine.push((r.to_string(), parse_sizes(list)?));
-                    }
-                    Some((r, _)) => return Err(format!("--sizes: unknown routine {r:?}")),
-                    None => common = Some(parse_sizes(v)?),
-                }
-            }
-            "--routines" => {
-                let v = it.next().ok_or("--routines needs a list")?;
-                routines = v.split(',').map(|s| s.trim().to_string()).collect();
-                if let Some(bad) = routines.iter().find(|r| !ROUTINES.contains(&r.as_str())) {
-                    return Err(format!(
-                        "unknown routine {bad:?} (known: {})",
-                        ROUTINES.join(", ")
-                    ));
-                }
-            }
-            "--budget" => {
-                budget = it
-                    .next()
-                    .and_then(|s| s.parse().ok())
-                    .ok_or("--budget needs seconds")?;
-            }
-            "--with-libslicot" => libslicot = true,
-            other => return Err(format!("unknown argument {other:?}; {USAGE}")),
-        }
-    }
-    let plan = plan(&routines, common.as_ref(), &per_routine);
+/// Builds the venv if needed, writes the problems and times both sides, routine by routine;
+/// returns the Rust and the peer records.
+fn measure(
+    plan: &[(String, Vec<usize>)],
+    budget: f64,
+    libslicot: bool,
+) -> Result<(Vec<Value>, Vec<Value>), String> {
     let root = repo_root();
     let dir = root.join("target/peers");
     let python = dir.join("venv/bin/python");
@@ -198,7 +170,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let script = root.join("peers/time_peers.py");
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let (mut rust, mut peer) = (Vec::new(), Vec::new());
-    for (r, sizes) in &plan {
+    for (r, sizes) in plan {
         let mut files: Vec<PathBuf> = Vec::new();
         for &n in sizes {
             let prob = problem(r, n)?;
@@ -247,7 +219,73 @@ fn run(args: &[String]) -> Result<(), String> {
             }
             rust.push(v);
         }
+        // Saved after every routine, so an interrupted run keeps what it measured.
+        let raw = serde_json::json!({"robctl": rust, "peers": peer, "complete": false});
+        write_atomic(&dir.join("results.json"), &raw.to_string())?;
     }
+    Ok((rust, peer))
+}
+
+fn run(args: &[String]) -> Result<(), String> {
+    let mut common: Option<Vec<usize>> = None;
+    let mut per_routine: Vec<(String, Vec<usize>)> = Vec::new();
+    let mut routines: Vec<String> = ROUTINES.iter().map(|s| s.to_string()).collect();
+    let mut libslicot = false;
+    let mut budget = 1.0f64;
+    let mut report_only = false;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--sizes" => {
+                let v = it.next().ok_or("--sizes needs a list")?;
+                match v.split_once('=') {
+                    Some((r, list)) if ROUTINES.contains(&r) => {
+                        per_routine.push((r.to_string(), parse_sizes(list)?));
+                    }
+                    Some((r, _)) => return Err(format!("--sizes: unknown routine {r:?}")),
+                    None => common = Some(parse_sizes(v)?),
+                }
+            }
+            "--routines" => {
+                let v = it.next().ok_or("--routines needs a list")?;
+                routines = v.split(',').map(|s| s.trim().to_string()).collect();
+                if let Some(bad) = routines.iter().find(|r| !ROUTINES.contains(&r.as_str())) {
+                    return Err(format!(
+                        "unknown routine {bad:?} (known: {})",
+                        ROUTINES.join(", ")
+                    ));
+                }
+            }
+            "--budget" => {
+                budget = it
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .ok_or("--budget needs seconds")?;
+            }
+            "--with-libslicot" => libslicot = true,
+            "--report" => report_only = true,
+            other => return Err(format!("unknown argument {other:?}; {USAGE}")),
+        }
+    }
+    let plan = plan(&routines, common.as_ref(), &per_routine);
+    let dir = repo_root().join("target/peers");
+    let (rust, peer) = if report_only {
+        let path = dir.join("results.json");
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let v: Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if v["complete"] != Value::Bool(true) {
+            eprintln!(
+                "peers: {} is from an interrupted run; routines it lacks show as missing",
+                path.display()
+            );
+        }
+        let list = |k: &str| v[k].as_array().cloned().unwrap_or_default();
+        (list("robctl"), list("peers"))
+    } else {
+        measure(&plan, budget, libslicot)?
+    };
     let rows = join(&rust, &peer, &plan);
     let checks: Vec<String> = plan
         .iter()
@@ -284,7 +322,12 @@ fn run(args: &[String]) -> Result<(), String> {
         &dir.join("ratios.json"),
         &serde_json::to_string_pretty(&j).map_err(|e| e.to_string())?,
     )?;
-    let raw = serde_json::json!({"robctl": rust, "peers": peer});
+    if report_only {
+        // results.json is the input here; it stays as the run left it.
+        eprintln!("peers: wrote target/peers/ratios.md and ratios.json from results.json");
+        return Ok(());
+    }
+    let raw = serde_json::json!({"robctl": rust, "peers": peer, "complete": true});
     write_atomic(
         &dir.join("results.json"),
         &serde_json::to_string_pretty(&raw).map_err(|e| e.to_string())?,

@@ -22,20 +22,41 @@ pub struct Timing {
     pub calls: usize,
 }
 
+/// Warm-up calls longer than this (seconds) are followed by one timed call only.
+pub const SLOW_CALL_S: f64 = 20.0;
+
 /// One warm-up call (whose result is returned), then ≥ 3 calls and ≥ `budget` s of calls;
-/// calls that together exceed 5·`budget` stop the loop after the third.
+/// calls that together exceed 5·`budget` stop the loop after the third (after the first when
+/// the warm-up took over [`SLOW_CALL_S`]).
 pub fn time_calls<T>(
     budget: f64,
+    f: impl FnMut() -> Result<T, String>,
+) -> Result<(Timing, T), String> {
+    time_calls_slow_after(budget, SLOW_CALL_S, f)
+}
+
+/// [`time_calls`] with the slow-call threshold `slow_s` (seconds) as a parameter.
+fn time_calls_slow_after<T>(
+    budget: f64,
+    slow_s: f64,
     mut f: impl FnMut() -> Result<T, String>,
 ) -> Result<(Timing, T), String> {
+    let t_warm = Instant::now();
     let first = f()?;
+    // A call longer than `slow_s` is timed once more only (the warm-up is not counted):
+    // at minutes per call, three repeats would not change the conclusion.
+    let min_calls = if t_warm.elapsed().as_secs_f64() > slow_s {
+        1
+    } else {
+        3
+    };
     let mut times = Vec::new();
     let t_start = Instant::now();
-    while times.len() < 3 || t_start.elapsed().as_secs_f64() < budget {
+    while times.len() < min_calls || t_start.elapsed().as_secs_f64() < budget {
         let t0 = Instant::now();
         f()?;
         times.push(t0.elapsed().as_secs_f64());
-        if (times.len() >= 3 && times.iter().sum::<f64>() > 5.0 * budget)
+        if (times.len() >= min_calls && times.iter().sum::<f64>() > 5.0 * budget)
             || times.len() >= 1_000_000
         {
             break;
@@ -295,6 +316,20 @@ mod tests {
         .expect("ok");
         assert!(t.calls >= 3 && k == t.calls + 1 && t.min <= t.median);
         assert_eq!(first, 1);
+    }
+
+    #[test]
+    fn a_slow_warm_up_is_followed_by_one_timed_call() {
+        let mut k = 0;
+        // Threshold 1 ms, each call 2 ms: the warm-up counts as slow; with a zero budget the
+        // loop stops after the first timed call, where fast calls would need three.
+        let (t, first) = time_calls_slow_after(0.0, 1e-3, || {
+            k += 1;
+            std::thread::sleep(std::time::Duration::from_millis(2));
+            Ok(k)
+        })
+        .expect("ok");
+        assert_eq!((t.calls, k, first), (1, 2, 1));
     }
 
     #[test]
