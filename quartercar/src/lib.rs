@@ -10,5 +10,6 @@ pub use error::{Error, Result};
 pub mod rig;
 
 // Work package `pipeline`: the stages of the paper's pipeline and the report.
+pub mod export;
 pub mod pipeline;
 pub mod report;

@@ -51,6 +51,9 @@ struct ReproduceArgs {
     /// Print nothing but errors.
     #[arg(long)]
     quiet: bool,
+    /// Do not write the time series (identification.csv, closed_loop.csv: about 40 MB each).
+    #[arg(long)]
+    no_series: bool,
 }
 
 fn reproduce(a: &ReproduceArgs) -> Result<bool, String> {
@@ -74,6 +77,8 @@ fn reproduce(a: &ReproduceArgs) -> Result<bool, String> {
     let doc = to_json(&res);
     let targets = load_targets(TARGETS_PATH).ok();
     write_report(&a.out, &doc, targets.as_ref()).map_err(|e| e.to_string())?;
+    robctl_quartercar::export::write_outputs(&a.out, &res, !a.no_series)
+        .map_err(|e| e.to_string())?;
     let mut all_met = true;
     if !quiet {
         for (name, s) in &res.stage_seconds {

@@ -36,7 +36,7 @@ pub use validate::{PassiveValidation, passive_validation};
 use std::time::Instant;
 
 use crate::error::Result;
-use crate::rig::{Noise, Rig};
+use crate::rig::{Noise, Rig, RigRecord};
 
 /// Options of a whole [`run`].
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +65,8 @@ impl Default for PipelineOptions {
 pub struct PipelineResult {
     /// The options of the run.
     pub options: PipelineOptions,
+    /// Stage 1: the identification record of the rig (all signals, 1 kHz).
+    pub identification_record: RigRecord,
     /// Stages 2–3: the H1 estimate, the fitted model and I1–I9.
     pub identified: Identified,
     /// Stage 4: the weights and U1–U4.
@@ -163,6 +165,7 @@ pub fn run(
 
     Ok(PipelineResult {
         options: opts.clone(),
+        identification_record: rec,
         identified,
         uncertainty,
         validation,

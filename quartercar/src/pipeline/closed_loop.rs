@@ -16,7 +16,7 @@ use robctl_sysid::frf::FrfEstimate;
 use super::experiment::samples;
 use super::validate::{PassiveValidation, road_to_ab};
 use crate::error::{Error, Result};
-use crate::rig::{Mode, Noise, Rig, road_signal};
+use crate::rig::{Mode, Noise, Rig, RigRecord, road_signal};
 
 /// The largest |i_v| counted as not saturated (TARGETS.md V11: |i_v| ≥ 0.999 is saturated).
 pub const SATURATION_LEVEL: f64 = 0.999;
@@ -80,6 +80,8 @@ pub struct ClosedLoopValidation {
     pub linear_amp_20_100hz_db: f64,
     /// Whether the linear closed loop (identified G, reduced K) is stable.
     pub linear_closed_loop_stable: bool,
+    /// The closed-loop record of the rig (all signals, 1 kHz).
+    pub record: RigRecord,
 }
 
 /// `20 log10 |h_k / h_ref,k|` on the common bins, with their frequencies.
@@ -248,6 +250,7 @@ pub fn closed_loop_validation(
         rms_closed_loop: rms_cl,
         saturation_fraction: saturated as f64 / rec.i_v.len().max(1) as f64,
         h_closed_loop: h_cl,
+        record: rec,
         h_linear_closed_loop: h_lin_cl,
         h_linear_open_loop: h_lin_ol,
         vs_open_loop,
