@@ -125,9 +125,8 @@ pub fn read_model(v: &Value) -> Result<StateSpace> {
     let nu = cols("b").max(cols("d"));
     let a = read_matrix(&v["a"], "a", nx, nx)?;
     let b = read_matrix(&v["b"], "b", nx, nu)?;
-    let c = read_matrix(&v["c"], "c", if nx == 0 { 0 } else { ny }, nx)?;
+    let c = read_matrix(&v["c"], "c", ny, nx)?;
     let d = read_matrix(&v["d"], "d", ny, nu)?;
-    let c = if nx == 0 { DMatrix::zeros(ny, 0) } else { c };
     match &v["time"] {
         Value::String(s) if s == "continuous" => Ok(StateSpace::new(a, b, c, d)?),
         t => match t.get("dt").and_then(Value::as_f64) {
