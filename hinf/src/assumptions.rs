@@ -10,6 +10,7 @@
 //! - A3: `[A − jωI, B2; C1, D12]` full column rank for all real `ω`;
 //! - A4: `[A − jωI, B1; C2, D21]` full row rank for all real `ω`.
 //!
+//! All four are decided on the balanced state coordinates (`robctl_lti::balance` of `A`).
 //! For A3/A4 the candidate frequencies are `ω = 0`, the imaginary parts of the invariant zeros
 //! of `(A, B2, C1, D12)` (resp. `(A, B1, C2, D21)`) that lie near the imaginary axis
 //! (`robctl_lti::zeros`), and an optional logarithmic grid ([`AssumptionOptions::grid`]; 400
@@ -20,7 +21,7 @@ use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use robctl_lti::{StateSpace, linalg::eigvals, zeros};
+use robctl_lti::{StateSpace, balance, linalg::eigvals, zeros};
 
 /// Grid size used for A3/A4 when the invariant zeros cannot be computed.
 const FALLBACK_GRID: usize = 400;
@@ -99,7 +100,9 @@ fn pbh_unstabilizable(
     let n = a.nrows();
     let scale = a.norm().max(b.norm()).max(1.0);
     for lam in eigvals(a)? {
-        if lam.re < -tol * scale {
+        // Stable with a margin relative to the mode itself (a lightly damped beam mode at
+        // −4e-5 ± 400j is stable, whatever ‖A‖ is).
+        if lam.re < -tol * lam.norm().max(1.0) {
             continue;
         }
         let mut m = DMatrix::<Complex64>::zeros(n, n + b.ncols());
@@ -185,7 +188,15 @@ fn axis_rank_drop(
 /// K. Glover, J. C. Doyle, Systems & Control Letters 11 (1988) 167–172.
 pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Result<()> {
     let tol = opts.rank_tol;
-    let (a, b1, b2, c1, c2) = (p.a(), p.b1(), p.b2(), p.c1(), p.c2());
+    // Ranks are invariant under the state similarity x = D x̂; the singular values that decide
+    // them are not, so balance A first (LAPACK dgebal; SLICOT TB01ID does the same for the
+    // whole system) to judge them against comparable row and column norms.
+    let bal = balance(&p.a())?;
+    let dg = DMatrix::from_diagonal(&bal.scale);
+    let dinv = DMatrix::from_diagonal(&bal.scale.map(|v| 1.0 / v));
+    let a = bal.a;
+    let (b1, b2) = (&dinv * p.b1(), &dinv * p.b2());
+    let (c1, c2) = (p.c1() * &dg, p.c2() * &dg);
     let (d12, d21) = (p.d12(), p.d21());
     if let Some((lam, s)) = pbh_unstabilizable(&a, &b2, tol)? {
         return Err(Error::Assumption {
@@ -215,6 +226,19 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
         (min, max, min > tol * max.max(1.0))
     };
     let (smin, smax, ok) = rank_check(&d12);
+    if d12.nrows() < d12.ncols() {
+        return Err(Error::Assumption {
+            id: "A2",
+            why: format!(
+                "D12 ({}×{}) cannot have full column rank: fewer outputs z ({}) than controls u ({}) \
+                 (singular problem; regularize by adding ε·u to z: HinfOptions::regularize)",
+                d12.nrows(),
+                d12.ncols(),
+                d12.nrows(),
+                d12.ncols()
+            ),
+        });
+    }
     if !ok {
         return Err(Error::Assumption {
             id: "A2",
@@ -227,6 +251,19 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
         });
     }
     let (smin, smax, ok) = rank_check(&d21);
+    if d21.ncols() < d21.nrows() {
+        return Err(Error::Assumption {
+            id: "A2",
+            why: format!(
+                "D21 ({}×{}) cannot have full row rank: fewer disturbances w ({}) than measurements y ({}) \
+                 (singular problem; regularize by adding sensor noise ε·v: HinfOptions::regularize)",
+                d21.nrows(),
+                d21.ncols(),
+                d21.ncols(),
+                d21.nrows()
+            ),
+        });
+    }
     if !ok {
         return Err(Error::Assumption {
             id: "A2",

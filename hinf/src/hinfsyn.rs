@@ -25,12 +25,13 @@
 pub(crate) mod controller;
 pub(crate) mod normalize;
 mod riccati;
+mod sign;
 
 use crate::assumptions::{AssumptionOptions, check_assumptions};
 use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
-use robctl_lti::{StateSpace, hinfnorm_with};
+use robctl_lti::{StateSpace, balance, hinfnorm_with};
 
 /// How often γ is raised when the verification fails (k = 1..=20, see the module docs).
 const MAX_RAISES: i32 = 20;
@@ -55,10 +56,12 @@ pub struct HinfOptions {
     /// central controller is ill-conditioned (`I − γ⁻²Y∞X∞` nearly singular) and the computed
     /// closed loop can exceed γ by more than rounding; γ is then raised until the check holds.
     pub verify_rtol: f64,
-    /// Regularization of singular problems (A2 failing): with `Some(ε)`, `ε·u` is appended to
-    /// `z` and `ε·v` (new disturbances) to `y`, so `D12`, `D21` get full rank; the controller
-    /// of this augmented plant is then verified on the ORIGINAL plant (whose closed loop is a
-    /// sub-block, so its norm is not larger). Default `None`.
+    /// Regularization of singular problems (A2, A3 or A4 failing): with `Some(ε)` (absolute,
+    /// so scale `z` and `w` to unit size first), `ε·u` is appended to `z` and `ε·v` (new
+    /// disturbances) to `y`, so `D12`, `D21` get full rank; if A3/A4 still fail, `ε·x` is also
+    /// appended to `z` and state noise `ε·ξ` to `ẋ` (the regularization of the COMPleib
+    /// references). The controller of this augmented plant is then verified on the ORIGINAL
+    /// plant (whose closed loop is a sub-block, so its norm is not larger). Default `None`.
     pub regularize: Option<f64>,
     /// Tolerances of the assumption checks.
     pub assumptions: AssumptionOptions,
@@ -143,6 +146,25 @@ fn check_options(o: &HinfOptions) -> Result<()> {
     Ok(())
 }
 
+/// `x = D x̂` with `D⁻¹AD` balanced (LAPACK dgebal): the same transfer function, better
+/// scaled for the eigenvalue problems of the check (near the optimum the central controller
+/// has entries of order `‖(I − γ⁻²Y∞X∞)⁻¹‖`).
+fn balanced(sys: &StateSpace) -> Result<StateSpace> {
+    if sys.nx() == 0 {
+        return Ok(sys.clone());
+    }
+    let bal = balance(sys.a())?;
+    let dinv = DMatrix::from_diagonal(&bal.scale.map(|v| 1.0 / v));
+    let dg = DMatrix::from_diagonal(&bal.scale);
+    Ok(StateSpace::with_time(
+        bal.a,
+        &dinv * sys.b(),
+        sys.c() * &dg,
+        sys.d().clone(),
+        sys.time(),
+    )?)
+}
+
 /// Verifies `k` on the original plant; `Ok(norm)` or `Err(reason)`.
 fn verify(
     p: &GeneralizedPlant,
@@ -150,7 +172,7 @@ fn verify(
     gamma: f64,
     tol: f64,
 ) -> Result<(StateSpace, std::result::Result<f64, String>)> {
-    let cl = p.sys().lft(k)?;
+    let cl = balanced(&p.sys().lft(k)?)?;
     if let Some(pole) = cl.poles()?.into_iter().find(|z| z.re >= 0.0) {
         return Ok((
             cl,
@@ -386,6 +408,39 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
     })
 }
 
+/// The ε-regularized plant of [`HinfOptions::regularize`]: inputs `[w; v; (ξ); u]`, outputs
+/// `[z; ε·u; (ε·x); y]`, with `y = C2 x + D21 w + ε·v + D22 u` and, when `state` is set, the
+/// state noise `ε·ξ` in `ẋ` and `ε·x` in `z` (these make the imaginary-axis rank conditions
+/// A3/A4 hold as well: an axis zero of `(A, B2, C1, D12)` needs `u = 0` and then an
+/// unobservable axis mode of `([C1; εI], A)`, which is impossible).
+fn regularized_plant(p: &GeneralizedPlant, eps: f64, state: bool) -> Result<GeneralizedPlant> {
+    let (nw, nz, nu, ny, nx) = (p.nw(), p.nz(), p.ncon(), p.nmeas(), p.nx());
+    let nxi = if state { nx } else { 0 };
+    let (nw2, nz2) = (nw + ny + nxi, nz + nu + nxi);
+    let mut b = DMatrix::zeros(nx, nw2 + nu);
+    b.columns_mut(0, nw).copy_from(&p.b1());
+    b.columns_mut(nw2, nu).copy_from(&p.b2());
+    let mut c = DMatrix::zeros(nz2 + ny, nx);
+    c.rows_mut(0, nz).copy_from(&p.c1());
+    c.rows_mut(nz2, ny).copy_from(&p.c2());
+    let mut d = DMatrix::zeros(nz2 + ny, nw2 + nu);
+    d.view_mut((0, 0), (nz, nw)).copy_from(&p.d11());
+    d.view_mut((0, nw2), (nz, nu)).copy_from(&p.d12());
+    d.view_mut((nz2, 0), (ny, nw)).copy_from(&p.d21());
+    d.view_mut((nz2, nw2), (ny, nu)).copy_from(&p.d22());
+    for i in 0..nu {
+        d[(nz + i, nw2 + i)] = eps;
+    }
+    for i in 0..ny {
+        d[(nz2 + i, nw + i)] = eps;
+    }
+    for i in 0..nxi {
+        b[(i, nw + ny + i)] = eps;
+        c[(nz + nu + i, i)] = eps;
+    }
+    GeneralizedPlant::new(StateSpace::new(p.a(), b, c, d)?, ny, nu)
+}
+
 /// `hinfsyn` on the ε-regularized plant, verified on the original one (see
 /// [`HinfOptions::regularize`]).
 fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<HinfSolution> {
@@ -395,24 +450,15 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
             why: format!("ε must be finite and positive, got {eps}"),
         });
     }
-    let (nw, nz, nu, ny, nx) = (p.nw(), p.nz(), p.ncon(), p.nmeas(), p.nx());
-    // Inputs [w; v; u] (v: ny new disturbances), outputs [z; e; y] (e = ε·u, nu new outputs).
-    let mut b = DMatrix::zeros(nx, nw + ny + nu);
-    b.columns_mut(0, nw).copy_from(&p.b1());
-    b.columns_mut(nw + ny, nu).copy_from(&p.b2());
-    let mut c = DMatrix::zeros(nz + nu + ny, nx);
-    c.rows_mut(0, nz).copy_from(&p.c1());
-    c.rows_mut(nz + nu, ny).copy_from(&p.c2());
-    let mut d = DMatrix::zeros(nz + nu + ny, nw + ny + nu);
-    d.view_mut((0, 0), (nz, nw)).copy_from(&p.d11());
-    d.view_mut((0, nw + ny), (nz, nu)).copy_from(&p.d12());
-    d.view_mut((nz, nw + ny), (nu, nu)).fill_with_identity();
-    d.view_mut((nz + nu, 0), (ny, nw)).copy_from(&p.d21());
-    d.view_mut((nz + nu, nw), (ny, ny)).fill_with_identity();
-    d.view_mut((nz + nu, nw + ny), (ny, nu)).copy_from(&p.d22());
-    d.view_mut((nz, nw + ny), (nu, nu)).scale_mut(eps);
-    d.view_mut((nz + nu, nw), (ny, ny)).scale_mut(eps);
-    let aug = GeneralizedPlant::new(StateSpace::new(p.a(), b, c, d)?, ny, nu)?;
+    // ε on D12/D21 first; the state terms only when A3/A4 still fail (the smaller change).
+    let mut aug = regularized_plant(p, eps, false)?;
+    let mut state = false;
+    if let Err(Error::Assumption { id: "A3" | "A4", .. }) =
+        check_assumptions(&aug, &opts.assumptions)
+    {
+        aug = regularized_plant(p, eps, true)?;
+        state = true;
+    }
     let mut sol = hinfsyn(
         &aug,
         &HinfOptions {
@@ -421,19 +467,22 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
         },
     )?;
     let (cl, v) = verify(p, &sol.k, sol.gamma, opts.verify_rtol)?;
+    let what = if state { "ε·u, ε·v, ε·x, ε·ξ" } else { "ε·u, ε·v" };
     match v {
         Ok(norm) => {
             sol.history.push(GammaTrial {
                 gamma: sol.gamma,
                 accepted: true,
-                why: format!("verified on the original (unregularized, ε = {eps:e}) plant: ‖F_l‖∞ = {norm:.10e}"),
+                why: format!(
+                    "verified on the original plant (regularized with {what}, ε = {eps:e}): ‖F_l‖∞ = {norm:.10e}"
+                ),
             });
             sol.closed_loop = cl;
             sol.verified_norm = norm;
             Ok(sol)
         }
         Err(why) => Err(Error::Verification {
-            why: format!("on the original plant (ε = {eps:e}): {why}"),
+            why: format!("on the original plant (regularized with {what}, ε = {eps:e}): {why}"),
         }),
     }
 }

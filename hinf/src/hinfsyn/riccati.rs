@@ -14,7 +14,8 @@
 use super::normalize::Normalized;
 use crate::error::Result;
 use nalgebra::DMatrix;
-use robctl_lti::{CareOptions, CareSolution, care, linalg::eigvals};
+use super::sign::care_sign;
+use robctl_lti::{CareOptions, care, linalg::eigvals};
 
 /// `X∞`, `Y∞` and the gains `F = −R⁻¹(D1•ᵀC1 + BᵀX∞)`, `L = −(B1D•1ᵀ + Y∞Cᵀ)R̃⁻¹`.
 #[derive(Clone, Debug)]
@@ -66,31 +67,65 @@ fn min_sym_eig(x: &DMatrix<f64>) -> f64 {
 
 /// `care`, retried in rotated state coordinates when the Schur iteration does not converge
 /// (seen on random 3-state plants: the Francis QR of `robctl-lti` stalls on some
-/// Hamiltonians). With the Householder reflection `H = I − 2vvᵀ/vᵀv` (`H = Hᵀ = H⁻¹`),
-/// `x = H x̃` maps the CARE to `(HAH, HB, HQH, R, HS)` and back by `X = H X̃ H`, `K = K̃ H`;
-/// the Hamiltonian changes by an orthogonal symplectic similarity (same eigenvalues).
+/// Hamiltonians), and then by the matrix sign function ([`super::sign`], which needs no QR;
+/// seen on regularized COMPleib plants). With the Householder reflection
+/// `H = I − 2vvᵀ/vᵀv` (`H = Hᵀ = H⁻¹`), `x = H x̃` maps the CARE to `(HAH, HB, HQH, R, HS)` and
+/// back by `X = H X̃ H`, `K = K̃ H`; the Hamiltonian changes by an orthogonal symplectic
+/// similarity (same eigenvalues). Returns `(X, K)`; `Err(reason)` when there is no
+/// stabilizing solution.
 fn care_retry(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     opts: &CareOptions,
-) -> robctl_lti::Result<CareSolution> {
-    match care(a, b, q, r, opts) {
-        Err(robctl_lti::Error::NoConvergence { .. }) if a.nrows() > 1 => {
-            let n = a.nrows();
-            let v = DMatrix::from_fn(n, 1, |i, _| 1.0 + (i as f64 * 0.7548776662).fract());
-            let h = DMatrix::identity(n, n) - &v * v.transpose() * (2.0 / v.norm_squared());
-            let o = CareOptions {
-                s: opts.s.as_ref().map(|s| &h * s),
-                ..opts.clone()
-            };
-            let mut sol = care(&(&h * a * &h), &(&h * b), &(&h * q * &h), r, &o)?;
-            sol.x = &h * &sol.x * &h;
-            sol.k = &sol.k * &h;
-            Ok(sol)
+) -> std::result::Result<(DMatrix<f64>, DMatrix<f64>), String> {
+    let first = match care(a, b, q, r, opts) {
+        Ok(sol) => return Ok((sol.x, sol.k)),
+        Err(e @ robctl_lti::Error::NoConvergence { .. }) if a.nrows() > 1 => e,
+        // `care` calls an eigenvalue "on the axis" when |Re μ| < 10√ε·|μ| (rounding splits
+        // a true axis pair by O(√ε)); a lightly damped, nearly uncontrollable mode (COMPleib
+        // EB4: −1e-5 ± 100j) is off the axis yet within that band. The sign iteration decides
+        // by convergence instead (it stalls on a true axis eigenvalue).
+        Err(e @ robctl_lti::Error::NoSolution { .. }) if e.to_string().contains("imaginary axis") => {
+            return sign_checked(a, b, q, r, opts, &e.to_string());
         }
-        other => other,
+        Err(e) => return Err(e.to_string()),
+    };
+    let n = a.nrows();
+    let v = DMatrix::from_fn(n, 1, |i, _| 1.0 + (i as f64 * 0.7548776662).fract());
+    let h = DMatrix::identity(n, n) - &v * v.transpose() * (2.0 / v.norm_squared());
+    let o = CareOptions {
+        s: opts.s.as_ref().map(|s| &h * s),
+        ..opts.clone()
+    };
+    match care(&(&h * a * &h), &(&h * b), &(&h * q * &h), r, &o) {
+        Ok(sol) => return Ok((&h * &sol.x * &h, &sol.k * &h)),
+        Err(robctl_lti::Error::NoConvergence { .. }) => {}
+        Err(e) => return Err(e.to_string()),
+    }
+    sign_checked(a, b, q, r, opts, &first.to_string())
+}
+
+/// [`care_sign`] with the closed loop `A − BK` checked stable; `first` is the Schur method's
+/// complaint, kept in the error.
+fn sign_checked(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    opts: &CareOptions,
+    first: &str,
+) -> std::result::Result<(DMatrix<f64>, DMatrix<f64>), String> {
+    let (x, k) = care_sign(a, b, q, r, opts.s.as_ref())
+        .map_err(|why| format!("{first}; sign-function fallback: {why}"))?;
+    let cl = a - b * &k;
+    match eigvals(&cl) {
+        Ok(p) if p.iter().all(|z| z.re < 0.0) => Ok((x, k)),
+        Ok(_) => Err(format!(
+            "{first}; sign-function fallback: A − BK is not stable (eigenvalues near the axis)"
+        )),
+        Err(e) => Err(format!("{first}; sign-function fallback: {e}")),
     }
 }
 
@@ -141,18 +176,18 @@ pub(crate) fn riccatis(
         Ok(s) => s,
         Err(e) => return Ok(Err(format!("Y∞ Riccati has no stabilizing solution ({e})"))),
     };
-    let (xm, ym) = (min_sym_eig(&x.x), min_sym_eig(&y.x));
-    if xm < -psd_tol * x.x.norm().max(1.0) {
+    let (xm, ym) = (min_sym_eig(&x.0), min_sym_eig(&y.0));
+    if xm < -psd_tol * x.0.norm().max(1.0) {
         return Ok(Err(format!(
             "X∞ is not positive semidefinite (λ_min = {xm:.3e})"
         )));
     }
-    if ym < -psd_tol * y.x.norm().max(1.0) {
+    if ym < -psd_tol * y.0.norm().max(1.0) {
         return Ok(Err(format!(
             "Y∞ is not positive semidefinite (λ_min = {ym:.3e})"
         )));
     }
-    let xy = &x.x * &y.x;
+    let xy = &x.0 * &y.0;
     let rho = if xy.is_empty() {
         0.0
     } else {
@@ -162,10 +197,10 @@ pub(crate) fn riccatis(
         return Ok(Err(format!("ρ(X∞Y∞) = {rho:.10e} ≥ γ² = {g2:.10e}")));
     }
     Ok(Ok(Riccatis {
-        f: -x.k,
-        l: -y.k.transpose(),
-        x: x.x,
-        y: y.x,
+        f: -x.1,
+        l: -y.1.transpose(),
+        x: x.0,
+        y: y.0,
         rho,
     }))
 }
