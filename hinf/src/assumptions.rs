@@ -10,7 +10,10 @@
 //! - A3: `[A − jωI, B2; C1, D12]` full column rank for all real `ω`;
 //! - A4: `[A − jωI, B1; C2, D21]` full row rank for all real `ω`.
 //!
-//! All four are decided on the balanced state coordinates (`robctl_lti::balance` of `A`).
+//! A1, A3 and A4 are decided on the given AND the balanced state coordinates
+//! (`robctl_lti::balance` of `A`) and reported failing only when both agree: the rank
+//! decisions by σ_min depend on the scaling, and a false alarm would refuse a solvable problem
+//! (a wrong pass is caught by the verification of the closed loop).
 //! For A3/A4 the candidate frequencies are `ω = 0`, the imaginary parts of the invariant zeros
 //! of `(A, B2, C1, D12)` (resp. `(A, B1, C2, D21)`) that lie near the imaginary axis
 //! (`robctl_lti::zeros`), and an optional logarithmic grid ([`AssumptionOptions::grid`]; 400
@@ -198,7 +201,19 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
     let (b1, b2) = (&dinv * p.b1(), &dinv * p.b2());
     let (c1, c2) = (p.c1() * &dg, p.c2() * &dg);
     let (d12, d21) = (p.d12(), p.d21());
-    if let Some((lam, s)) = pbh_unstabilizable(&a, &b2, tol)? {
+    // A1 on both the balanced and the given coordinates: a mode fails only if both say so
+    // (the rank decision by σ_min depends on the scaling; COMPleib TF1–TF3 pass only unbalanced,
+    // AC10 only balanced).
+    let (a0, b20, c20) = (p.a(), p.b2(), p.c2());
+    let unstab = match pbh_unstabilizable(&a, &b2, tol)? {
+        Some(m) if pbh_unstabilizable(&a0, &b20, tol)?.is_some() => Some(m),
+        _ => None,
+    };
+    let undet = match pbh_unstabilizable(&a.transpose(), &c2.transpose(), tol)? {
+        Some(m) if pbh_unstabilizable(&a0.transpose(), &c20.transpose(), tol)?.is_some() => Some(m),
+        _ => None,
+    };
+    if let Some((lam, s)) = unstab {
         return Err(Error::Assumption {
             id: "A1",
             why: format!(
@@ -208,7 +223,7 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
             ),
         });
     }
-    if let Some((lam, s)) = pbh_unstabilizable(&a.transpose(), &c2.transpose(), tol)? {
+    if let Some((lam, s)) = undet {
         return Err(Error::Assumption {
             id: "A1",
             why: format!(
@@ -275,7 +290,13 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
             ),
         });
     }
-    if let Some((w, s)) = axis_rank_drop(&a, &b2, &c1, &d12, opts)? {
+    // A3/A4, like A1, fail only when both coordinate systems agree.
+    let (b10, c10) = (p.b1(), p.c1());
+    let a3 = match axis_rank_drop(&a, &b2, &c1, &d12, opts)? {
+        Some(m) if axis_rank_drop(&a0, &b20, &c10, &d12, opts)?.is_some() => Some(m),
+        _ => None,
+    };
+    if let Some((w, s)) = a3 {
         return Err(Error::Assumption {
             id: "A3",
             why: format!(
@@ -284,7 +305,11 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
             ),
         });
     }
-    if let Some((w, s)) = axis_rank_drop(&a, &b1, &c2, &d21, opts)? {
+    let a4 = match axis_rank_drop(&a, &b1, &c2, &d21, opts)? {
+        Some(m) if axis_rank_drop(&a0, &b10, &c20, &d21, opts)?.is_some() => Some(m),
+        _ => None,
+    };
+    if let Some((w, s)) = a4 {
         return Err(Error::Assumption {
             id: "A4",
             why: format!(

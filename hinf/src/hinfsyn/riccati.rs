@@ -119,14 +119,32 @@ fn sign_checked(
 ) -> std::result::Result<(DMatrix<f64>, DMatrix<f64>), String> {
     let (x, k) = care_sign(a, b, q, r, opts.s.as_ref())
         .map_err(|why| format!("{first}; sign-function fallback: {why}"))?;
+    // Accept only a clearly stabilizing solution with a small residual: near a γ where
+    // Hamiltonian eigenvalues touch the axis the iteration can "converge" to a wrong X
+    // (seen on COMPleib EB1, γ ≈ 3.02 < γ_opt = 3.104, which the verification then rejects).
     let cl = a - b * &k;
-    match eigvals(&cl) {
-        Ok(p) if p.iter().all(|z| z.re < 0.0) => Ok((x, k)),
-        Ok(_) => Err(format!(
-            "{first}; sign-function fallback: A − BK is not stable (eigenvalues near the axis)"
-        )),
-        Err(e) => Err(format!("{first}; sign-function fallback: {e}")),
+    let poles = eigvals(&cl).map_err(|e| format!("{first}; sign-function fallback: {e}"))?;
+    if let Some(z) = poles.iter().find(|z| z.re >= -1e-9 * z.norm().max(1.0)) {
+        return Err(format!(
+            "{first}; sign-function fallback: A − BK has the eigenvalue {:.3e}{:+.3e}j (not \
+             clearly stable)",
+            z.re, z.im
+        ));
     }
+    let rinv = r.clone().try_inverse().unwrap_or_else(|| r.clone());
+    let xbs = match opts.s.as_ref() {
+        Some(s) => &x * b + s,
+        None => &x * b,
+    };
+    let t = &xbs * &rinv * xbs.transpose();
+    let (atx, xa) = (a.transpose() * &x, &x * a);
+    let res = (&atx + &xa - &t + q).norm() / (atx.norm() + xa.norm() + t.norm() + q.norm()).max(f64::MIN_POSITIVE);
+    if res > 1e-8 {
+        return Err(format!(
+            "{first}; sign-function fallback: relative residual {res:.1e} > 1e-8"
+        ));
+    }
+    Ok((x, k))
 }
 
 /// Runs the test; `Ok(Err(reason))` when γ is infeasible (the reason names the condition).
