@@ -8,9 +8,18 @@ fn main() {
     let eps: f64 = args[1].parse().unwrap();
     let p = compleib::plant(name);
     let g: Option<f64> = args.get(2).map(|v| v.parse().unwrap());
-    let o = HinfOptions { gamma: g, regularize: if eps > 0.0 { Some(eps) } else { None }, ..HinfOptions::default() };
+    let o = HinfOptions {
+        gamma: g,
+        regularize: if eps > 0.0 { Some(eps) } else { None },
+        ..HinfOptions::default()
+    };
     match hinfsyn(&p, &o) {
-        Ok(s) => { for t in &s.history { println!("{:.6e} {} {}", t.gamma, t.accepted, t.why); } println!("gamma {}", s.gamma); }
+        Ok(s) => {
+            for t in &s.history {
+                println!("{:.6e} {} {}", t.gamma, t.accepted, t.why);
+            }
+            println!("gamma {}", s.gamma);
+        }
         Err(e) => println!("ERR {e}"),
     }
 }

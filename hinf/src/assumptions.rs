@@ -190,6 +190,23 @@ fn axis_rank_drop(
 /// K. Zhou, J. C. Doyle, K. Glover, *Robust and Optimal Control* (1996), §17.1;
 /// K. Glover, J. C. Doyle, Systems & Control Letters 11 (1988) 167–172.
 pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Result<()> {
+    if p.sys().time().is_discrete() {
+        // The bilinear map s = (z − 1)/(z + 1) takes the unit circle to the imaginary axis
+        // (θ ↔ ω = tan(θ/2)) and the open disk to the open left half plane: A1–A4 of the
+        // discrete problem are those of its continuous image.
+        return check_assumptions(&crate::hinfsyn::bilinear_to_continuous(p)?, opts).map_err(|e| {
+            match e {
+                Error::Assumption { id, why } => Error::Assumption {
+                    id,
+                    why: format!(
+                        "{why} (discrete plant, checked on its bilinear image s = (z − 1)/(z + 1); \
+                         ω ↔ θ = 2·atan(ω) rad/sample)"
+                    ),
+                },
+                other => other,
+            }
+        });
+    }
     let tol = opts.rank_tol;
     // Ranks are invariant under the state similarity x = D x̂; the singular values that decide
     // them are not, so balance A first (LAPACK dgebal; SLICOT TB01ID does the same for the

@@ -49,6 +49,9 @@ pub enum Error {
         /// What is wrong with it.
         why: String,
     },
+    /// A case that is not implemented (named in the message).
+    #[error("not implemented: {0}")]
+    NotImplemented(String),
 }
 
 /// Result type of `robctl-hinf`.

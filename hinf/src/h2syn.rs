@@ -59,6 +59,13 @@ pub struct H2Solution {
 /// ```
 #[doc(alias = "SB10HD")]
 pub fn h2syn(p: &GeneralizedPlant) -> Result<H2Solution> {
+    if p.sys().time().is_discrete() {
+        // The bilinear transform does not preserve the H2 norm, so hinfsyn's route is closed.
+        return Err(Error::NotImplemented(
+            "h2syn for discrete-time plants (SLICOT SB10ED); only continuous time is implemented"
+                .into(),
+        ));
+    }
     check_assumptions(p, &AssumptionOptions::default())?;
     if p.d11().iter().any(|v| *v != 0.0) {
         return Err(Error::Argument {

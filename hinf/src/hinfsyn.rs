@@ -31,7 +31,7 @@ use crate::assumptions::{AssumptionOptions, check_assumptions};
 use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
-use robctl_lti::{StateSpace, balance, hinfnorm_with};
+use robctl_lti::{Discretization, StateSpace, TimeBase, balance, hinfnorm_with};
 
 /// How often γ is raised when the verification fails (k = 1..=20, see the module docs).
 const MAX_RAISES: i32 = 20;
@@ -173,7 +173,8 @@ fn verify(
     tol: f64,
 ) -> Result<(StateSpace, std::result::Result<f64, String>)> {
     let cl = balanced(&p.sys().lft(k)?)?;
-    if let Some(pole) = cl.poles()?.into_iter().find(|z| z.re >= 0.0) {
+    let time = cl.time();
+    if let Some(pole) = cl.poles()?.into_iter().find(|z| !time.is_stable_pole(*z)) {
         return Ok((
             cl,
             Err(format!(
@@ -230,6 +231,9 @@ fn verify(
 #[doc(alias = "SB10FD")]
 pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution> {
     check_options(opts)?;
+    if p.sys().time().is_discrete() {
+        return discrete(p, opts);
+    }
     if let Some(eps) = opts.regularize {
         return regularized(p, opts, eps);
     }
@@ -266,7 +270,13 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
             }
         }
     } else {
-        let mut lo = gd.max(opts.gamma_min.unwrap_or(0.0));
+        // A D11 bound at rounding level (COMPleib NN10: 1e-303) is no scale for the start.
+        let gd_start = if gd <= 1e-12 * (1.0 + n.d11.norm()) {
+            0.0
+        } else {
+            gd
+        };
+        let mut lo = gd_start.max(opts.gamma_min.unwrap_or(0.0));
         // Upper end: the given one or doubling from a scale-aware start.
         let mut hi = opts
             .gamma_max
@@ -453,8 +463,9 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
     // ε on D12/D21 first; the state terms only when A3/A4 still fail (the smaller change).
     let mut aug = regularized_plant(p, eps, false)?;
     let mut state = false;
-    if let Err(Error::Assumption { id: "A3" | "A4", .. }) =
-        check_assumptions(&aug, &opts.assumptions)
+    if let Err(Error::Assumption {
+        id: "A3" | "A4", ..
+    }) = check_assumptions(&aug, &opts.assumptions)
     {
         aug = regularized_plant(p, eps, true)?;
         state = true;
@@ -467,7 +478,11 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
         },
     )?;
     let (cl, v) = verify(p, &sol.k, sol.gamma, opts.verify_rtol)?;
-    let what = if state { "ε·u, ε·v, ε·x, ε·ξ" } else { "ε·u, ε·v" };
+    let what = if state {
+        "ε·u, ε·v, ε·x, ε·ξ"
+    } else {
+        "ε·u, ε·v"
+    };
     match v {
         Ok(norm) => {
             sol.history.push(GammaTrial {
@@ -483,6 +498,57 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
         }
         Err(why) => Err(Error::Verification {
             why: format!("on the original plant (regularized with {what}, ε = {eps:e}): {why}"),
+        }),
+    }
+}
+
+/// The bilinear (Tustin) image `s = (z − 1)/(z + 1)` of a discrete plant: `robctl_lti`'s
+/// `d2c(Tustin)` after relabelling the sample time to 2 (so the map does not depend on `dt`).
+/// It maps the unit circle onto the imaginary axis (`z = e^{jθ}` ↔ `s = j·tan(θ/2)`) and the
+/// open unit disk onto the open left half plane, so it preserves H∞ norms EXACTLY (the same
+/// values are taken on the boundary) and internal stability; lower LFTs commute with it (a
+/// change of the frequency variable in every transfer function).
+pub(crate) fn bilinear_to_continuous(p: &GeneralizedPlant) -> Result<GeneralizedPlant> {
+    let sys = p
+        .sys()
+        .clone()
+        .relabel_time(TimeBase::discrete(2.0)?)?
+        .d2c(Discretization::Tustin { prewarp: None })?;
+    GeneralizedPlant::new(sys, p.nmeas(), p.ncon())
+}
+
+/// Discrete-time `hinfsyn` through the bilinear transform: the continuous problem of
+/// [`bilinear_to_continuous`] is solved (same optimal γ, since the transform preserves the
+/// H∞ norm of every closed loop), its controller mapped back by `c2d(Tustin)` with the inverse
+/// transform, and the result verified again IN DISCRETE TIME on the original plant
+/// (`F_l(P, K)` Schur stable, `robctl_lti::hinfnorm_with` on the unit circle). `x_inf`,
+/// `y_inf` are those of the continuous image.
+fn discrete(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution> {
+    let time = p.sys().time();
+    let pc = bilinear_to_continuous(p)?;
+    let mut sol = hinfsyn(&pc, opts)?;
+    let k = sol
+        .k
+        .c2d(2.0, Discretization::Tustin { prewarp: None })?
+        .relabel_time(time)?;
+    let (cl, v) = verify(p, &k, sol.gamma, opts.verify_rtol)?;
+    match v {
+        Ok(norm) => {
+            sol.history.push(GammaTrial {
+                gamma: sol.gamma,
+                accepted: true,
+                why: format!(
+                    "verified in discrete time (controller mapped back by the inverse bilinear \
+                     transform): F_l(P,K) Schur stable, ‖F_l‖∞ = {norm:.10e}"
+                ),
+            });
+            sol.k = k;
+            sol.closed_loop = cl;
+            sol.verified_norm = norm;
+            Ok(sol)
+        }
+        Err(why) => Err(Error::Verification {
+            why: format!("discrete-time check of the back-transformed controller: {why}"),
         }),
     }
 }

@@ -17,7 +17,7 @@ use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use robctl_lti::StateSpace;
 
-/// A continuous-time generalized plant with its partition (`nmeas` measurements, `ncon`
+/// A generalized plant (continuous or discrete time) with its partition (`nmeas` measurements, `ncon`
 /// controls, both the LAST outputs / inputs of the system).
 #[derive(Clone, Debug)]
 pub struct GeneralizedPlant {
@@ -29,8 +29,10 @@ pub struct GeneralizedPlant {
 impl GeneralizedPlant {
     /// Wraps `sys` (inputs `[w; u]`, outputs `[z; y]`) with `nmeas = dim y`, `ncon = dim u`.
     ///
+    /// Continuous- or discrete-time (`hinfsyn` handles both; `h2syn` continuous only).
+    ///
     /// # Errors
-    /// [`Error::Argument`] if `sys` is discrete-time; [`Error::Dimension`] if `nmeas` or `ncon`
+    /// [`Error::Dimension`] if `nmeas` or `ncon`
     /// is zero or not smaller than the number of outputs / inputs (`z` and `w` must be
     /// non-empty).
     ///
@@ -47,12 +49,6 @@ impl GeneralizedPlant {
     /// # Ok::<(), robctl_hinf::Error>(())
     /// ```
     pub fn new(sys: StateSpace, nmeas: usize, ncon: usize) -> Result<Self> {
-        if sys.time().is_discrete() {
-            return Err(Error::Argument {
-                what: "plant".into(),
-                why: "a continuous-time plant is required (dt = 0)".into(),
-            });
-        }
         let (p, m) = (sys.ny(), sys.nu());
         if nmeas == 0 || nmeas >= p {
             return Err(Error::Dimension {

@@ -12,9 +12,9 @@
 //! `X∞ ≥ 0`, `Y∞ ≥ 0` exist and `ρ(X∞Y∞) < γ²`.
 
 use super::normalize::Normalized;
+use super::sign::care_sign;
 use crate::error::Result;
 use nalgebra::DMatrix;
-use super::sign::care_sign;
 use robctl_lti::{CareOptions, care, linalg::eigvals};
 
 /// `X∞`, `Y∞` and the gains `F = −R⁻¹(D1•ᵀC1 + BᵀX∞)`, `L = −(B1D•1ᵀ + Y∞Cᵀ)R̃⁻¹`.
@@ -87,7 +87,9 @@ fn care_retry(
         // a true axis pair by O(√ε)); a lightly damped, nearly uncontrollable mode (COMPleib
         // EB4: −1e-5 ± 100j) is off the axis yet within that band. The sign iteration decides
         // by convergence instead (it stalls on a true axis eigenvalue).
-        Err(e @ robctl_lti::Error::NoSolution { .. }) if e.to_string().contains("imaginary axis") => {
+        Err(e @ robctl_lti::Error::NoSolution { .. })
+            if e.to_string().contains("imaginary axis") =>
+        {
             return sign_checked(a, b, q, r, opts, &e.to_string());
         }
         Err(e) => return Err(e.to_string()),
@@ -138,7 +140,8 @@ fn sign_checked(
     };
     let t = &xbs * &rinv * xbs.transpose();
     let (atx, xa) = (a.transpose() * &x, &x * a);
-    let res = (&atx + &xa - &t + q).norm() / (atx.norm() + xa.norm() + t.norm() + q.norm()).max(f64::MIN_POSITIVE);
+    let res = (&atx + &xa - &t + q).norm()
+        / (atx.norm() + xa.norm() + t.norm() + q.norm()).max(f64::MIN_POSITIVE);
     if res > 1e-8 {
         return Err(format!(
             "{first}; sign-function fallback: relative residual {res:.1e} > 1e-8"

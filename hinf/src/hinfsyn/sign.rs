@@ -81,7 +81,8 @@ pub(crate) fn care_sign(
         );
     }
     let mut lhs = DMatrix::zeros(2 * n, n);
-    lhs.view_mut((0, 0), (n, n)).copy_from(&z.view((0, n), (n, n)));
+    lhs.view_mut((0, 0), (n, n))
+        .copy_from(&z.view((0, n), (n, n)));
     let mut w22 = z.view((n, n), (n, n)).into_owned();
     for i in 0..n {
         w22[(i, i)] += 1.0;
@@ -93,7 +94,8 @@ pub(crate) fn care_sign(
         w11[(i, i)] += 1.0;
     }
     rhs.view_mut((0, 0), (n, n)).copy_from(&(-w11));
-    rhs.view_mut((n, 0), (n, n)).copy_from(&(-z.view((n, 0), (n, n)).into_owned()));
+    rhs.view_mut((n, 0), (n, n))
+        .copy_from(&(-z.view((n, 0), (n, n)).into_owned()));
     let x = lhs
         .svd(true, true)
         .solve(&rhs, 1e-14)
@@ -112,8 +114,8 @@ mod tests {
     fn matches_the_closed_form_of_a_scalar_care() {
         // 2ax − x²b²/r + q = 0: x = r(a + √(a² + b²q/r))/b².
         let (a, b, q, r) = (1.0, 2.0, 3.0, 0.5);
-        let (x, k) = care_sign(&dmatrix![a], &dmatrix![b], &dmatrix![q], &dmatrix![r], None)
-            .unwrap();
+        let (x, k) =
+            care_sign(&dmatrix![a], &dmatrix![b], &dmatrix![q], &dmatrix![r], None).unwrap();
         let want = r * (a + (a * a + b * b * q / r).sqrt()) / (b * b);
         assert!((x[(0, 0)] - want).abs() <= 1e-13 * want);
         assert!(a - b * k[(0, 0)] < 0.0);
@@ -128,10 +130,14 @@ mod tests {
         let s = dmatrix![0.1, 0.0; 0.0, 0.2; 0.0, 0.0];
         let (x, k) = care_sign(&a, &b, &q, &r, Some(&s)).unwrap();
         let xbs = &x * &b + &s;
-        let res = a.transpose() * &x + &x * &a - &xbs * r.clone().try_inverse().unwrap()
-            * xbs.transpose()
+        let res = a.transpose() * &x + &x * &a
+            - &xbs * r.clone().try_inverse().unwrap() * xbs.transpose()
             + &q;
-        assert!(res.norm() <= 1e-12 * (1.0 + x.norm()), "residual {}", res.norm());
+        assert!(
+            res.norm() <= 1e-12 * (1.0 + x.norm()),
+            "residual {}",
+            res.norm()
+        );
         let cl = &a - &b * &k;
         assert!(cl.complex_eigenvalues().iter().all(|z| z.re < 0.0));
     }

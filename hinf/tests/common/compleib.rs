@@ -141,7 +141,12 @@ pub fn plant_scaled(name: &str, sz: f64, sw: f64) -> GeneralizedPlant {
     let (nu, ny) = (b2.ncols(), c2.nrows());
     let b = hcat(&(b1 * sw), &b2);
     let c = hcat(&(c1 * sz).transpose(), &c2.transpose()).transpose();
-    let d = blocks(&(d11 * (sz * sw)), &(d12 * sz), &(d21 * sw), &DMatrix::zeros(ny, nu));
+    let d = blocks(
+        &(d11 * (sz * sw)),
+        &(d12 * sz),
+        &(d21 * sw),
+        &DMatrix::zeros(ny, nu),
+    );
     GeneralizedPlant::new(StateSpace::new(a, b, c, d).unwrap(), ny, nu).unwrap()
 }
 
@@ -171,7 +176,10 @@ pub fn closed_loop_norm(p: &GeneralizedPlant, k: &StateSpace) -> Result<f64, Str
         .map_err(|e| format!("balanced closed loop: {e}"))?;
     let poles = cl.poles().map_err(|e| format!("poles: {e}"))?;
     if let Some(z) = poles.iter().find(|z| z.re >= 0.0) {
-        return Err(format!("closed loop unstable (pole {:.3e}{:+.3e}j)", z.re, z.im));
+        return Err(format!(
+            "closed loop unstable (pole {:.3e}{:+.3e}j)",
+            z.re, z.im
+        ));
     }
     hinfnorm_with(&cl, 1e-8)
         .map(|h| h.upper_bound)
@@ -259,10 +267,7 @@ pub fn run(r: &Ref) -> Row {
             if r.failing.contains(id) {
                 Some(*id)
             } else {
-                row.note = format!(
-                    "default: {id} reported, reference fails {:?}; ",
-                    r.failing
-                );
+                row.note = format!("default: {id} reported, reference fails {:?}; ", r.failing);
                 None
             }
         }
@@ -282,11 +287,12 @@ pub fn run(r: &Ref) -> Row {
     let p0 = plant(&r.name);
     let cz = hcat(&p0.c1(), &p0.d12());
     let bw = hcat(&p0.b1().transpose(), &p0.d21().transpose());
-    let (sz, sw) = (1.0 / spectral(&cz).max(1e-300), 1.0 / spectral(&bw).max(1e-300));
+    let (sz, sw) = (
+        1.0 / spectral(&cz).max(1e-300),
+        1.0 / spectral(&bw).max(1e-300),
+    );
     let ps = plant_scaled(&r.name, sz, sw);
-    let bound = r
-        .gamma_ref
-        .map(|g| g * (1.0 + r.ref_rel_tol.max(0.01)));
+    let bound = r.gamma_ref.map(|g| g * (1.0 + r.ref_rel_tol.max(0.01)));
     let mut best: Option<(f64, f64, f64)> = None; // (norm, gamma, eps)
     let mut last_err = String::new();
     for eps in [1e-3, 1e-4, 1e-5, 1e-6, 1e-2] {
