@@ -31,7 +31,7 @@ use crate::assumptions::{AssumptionOptions, check_assumptions};
 use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
-use robctl_lti::{Discretization, StateSpace, TimeBase, balance, hinfnorm_with};
+use robctl_lti::{Discretization, StateSpace, TimeBase, hinfnorm_with};
 
 /// How often γ is raised when the verification fails (k = 1..=20, see the module docs).
 const MAX_RAISES: i32 = 20;
@@ -146,25 +146,6 @@ fn check_options(o: &HinfOptions) -> Result<()> {
     Ok(())
 }
 
-/// `x = D x̂` with `D⁻¹AD` balanced (LAPACK dgebal): the same transfer function, better
-/// scaled for the eigenvalue problems of the check (near the optimum the central controller
-/// has entries of order `‖(I − γ⁻²Y∞X∞)⁻¹‖`).
-fn balanced(sys: &StateSpace) -> Result<StateSpace> {
-    if sys.nx() == 0 {
-        return Ok(sys.clone());
-    }
-    let bal = balance(sys.a())?;
-    let dinv = DMatrix::from_diagonal(&bal.scale.map(|v| 1.0 / v));
-    let dg = DMatrix::from_diagonal(&bal.scale);
-    Ok(StateSpace::with_time(
-        bal.a,
-        &dinv * sys.b(),
-        sys.c() * &dg,
-        sys.d().clone(),
-        sys.time(),
-    )?)
-}
-
 /// Verifies `k` on the original plant; `Ok(norm)` or `Err(reason)`.
 fn verify(
     p: &GeneralizedPlant,
@@ -172,7 +153,10 @@ fn verify(
     gamma: f64,
     tol: f64,
 ) -> Result<(StateSpace, std::result::Result<f64, String>)> {
-    let cl = balanced(&p.sys().lft(k)?)?;
+    // On the closed loop as formed (not balanced first: balancing moved the computed norm of
+    // near-optimal controllers by up to 4e-6 relative, so γ was raised past the peer-case
+    // tolerance; see refs_hinfsyn).
+    let cl = p.sys().lft(k)?;
     let time = cl.time();
     if let Some(pole) = cl.poles()?.into_iter().find(|z| !time.is_stable_pole(*z)) {
         return Ok((
@@ -206,6 +190,12 @@ fn verify(
 ///
 /// `D11 ≠ 0` and `D22 ≠ 0` are handled (Glover–Doyle general formulas; loop shifting).
 ///
+/// Discrete-time plants are solved through the bilinear transform `s = (z − 1)/(z + 1)`, which
+/// preserves stability and every H∞ norm, so the optimal γ is the same: the γ-iteration runs
+/// on the continuous image, each controller is mapped back and verified IN DISCRETE TIME on
+/// `p` (Schur-stable closed loop, norm on the unit circle), γ raised when that check fails;
+/// `x_inf`, `y_inf` and the bracket are those of the continuous image.
+///
 /// # Errors
 /// [`Error::Assumption`] naming A1–A4 when a standing assumption fails;
 /// [`Error::Infeasible`] when the fixed `opts.gamma` (or every γ up to `gamma_max`/1e12·start)
@@ -232,12 +222,44 @@ fn verify(
 pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution> {
     check_options(opts)?;
     if p.sys().time().is_discrete() {
-        return discrete(p, opts);
+        // Discrete time through the bilinear transform, every controller mapped back and
+        // verified in discrete time on `p` (see `bilinear_to_continuous`).
+        return synthesize(&bilinear_to_continuous(p)?, opts, Some(p));
     }
+    synthesize(p, opts, None)
+}
+
+/// `k` of the continuous problem as the controller of the plant that is verified: `k` itself,
+/// or, for a discrete `orig`, its inverse bilinear image `z = (1 + s)/(1 − s)` with `orig`'s
+/// sample time.
+fn back_to(orig: Option<&GeneralizedPlant>, k: StateSpace) -> Result<StateSpace> {
+    match orig {
+        None => Ok(k),
+        Some(pd) => Ok(k
+            .c2d(2.0, Discretization::Tustin { prewarp: None })?
+            .relabel_time(pd.sys().time())?),
+    }
+}
+
+/// The γ-iteration of [`hinfsyn`] on the continuous plant `p`; with `orig = Some(pd)` (`p` the
+/// bilinear image of the discrete `pd`) every controller is mapped back by [`back_to`] and
+/// verified in discrete time on `pd`, and γ is raised as usual when that check fails.
+fn synthesize(
+    p: &GeneralizedPlant,
+    opts: &HinfOptions,
+    orig: Option<&GeneralizedPlant>,
+) -> Result<HinfSolution> {
     if let Some(eps) = opts.regularize {
-        return regularized(p, opts, eps);
+        return regularized(p, opts, eps, orig);
     }
-    check_assumptions(p, &opts.assumptions)?;
+    // A discrete `orig` is checked on its bilinear image (`p`), with the message saying so.
+    check_assumptions(orig.unwrap_or(p), &opts.assumptions)?;
+    let target = orig.unwrap_or(p);
+    let where_ = if orig.is_some() {
+        " in discrete time (controller mapped back by the inverse bilinear transform)"
+    } else {
+        ""
+    };
     let n = normalize::normalize(p)?;
     let mut history = Vec::new();
     let test = |g: f64, history: &mut Vec<GammaTrial>| -> Result<Option<riccati::Riccatis>> {
@@ -363,8 +385,9 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
                 None => continue,
             }
         }
-        let k =
-            controller::central(&n, &ric, gamma).and_then(|k0| controller::to_original(&n, &k0));
+        let k = controller::central(&n, &ric, gamma)
+            .and_then(|k0| controller::to_original(&n, &k0))
+            .and_then(|k| back_to(orig, k));
         let k = match k {
             Ok(k) => k,
             Err(e) => {
@@ -377,14 +400,14 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
                 continue;
             }
         };
-        let (cl, v) = verify(p, &k, gamma, vtol)?;
+        let (cl, v) = verify(target, &k, gamma, vtol)?;
         match v {
             Ok(norm) => {
                 history.push(GammaTrial {
                     gamma,
                     accepted: true,
                     why: format!(
-                        "verified: F_l(P,K) stable, ‖F_l‖∞ = {norm:.10e} ≤ γ(1+{vtol:.0e})"
+                        "verified{where_}: F_l(P,K) stable, ‖F_l‖∞ = {norm:.10e} ≤ γ(1+{vtol:.0e})"
                     ),
                 });
                 return Ok(HinfSolution {
@@ -402,7 +425,7 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
                 history.push(GammaTrial {
                     gamma,
                     accepted: false,
-                    why: format!("verification: {why}"),
+                    why: format!("verification{where_}: {why}"),
                 });
                 last_why = why;
             }
@@ -452,8 +475,14 @@ fn regularized_plant(p: &GeneralizedPlant, eps: f64, state: bool) -> Result<Gene
 }
 
 /// `hinfsyn` on the ε-regularized plant, verified on the original one (see
-/// [`HinfOptions::regularize`]).
-fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<HinfSolution> {
+/// [`HinfOptions::regularize`]; for a discrete `orig`, `p` is its bilinear image and the
+/// controller is mapped back and verified on `orig`).
+fn regularized(
+    p: &GeneralizedPlant,
+    opts: &HinfOptions,
+    eps: f64,
+    orig: Option<&GeneralizedPlant>,
+) -> Result<HinfSolution> {
     if !(eps.is_finite() && eps > 0.0) {
         return Err(Error::Argument {
             what: "HinfOptions::regularize".into(),
@@ -477,7 +506,8 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
             ..opts.clone()
         },
     )?;
-    let (cl, v) = verify(p, &sol.k, sol.gamma, opts.verify_rtol)?;
+    let k = back_to(orig, sol.k.clone())?;
+    let (cl, v) = verify(orig.unwrap_or(p), &k, sol.gamma, opts.verify_rtol)?;
     let what = if state {
         "ε·u, ε·v, ε·x, ε·ξ"
     } else {
@@ -492,6 +522,7 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
                     "verified on the original plant (regularized with {what}, ε = {eps:e}): ‖F_l‖∞ = {norm:.10e}"
                 ),
             });
+            sol.k = k;
             sol.closed_loop = cl;
             sol.verified_norm = norm;
             Ok(sol)
@@ -515,40 +546,4 @@ pub(crate) fn bilinear_to_continuous(p: &GeneralizedPlant) -> Result<Generalized
         .relabel_time(TimeBase::discrete(2.0)?)?
         .d2c(Discretization::Tustin { prewarp: None })?;
     GeneralizedPlant::new(sys, p.nmeas(), p.ncon())
-}
-
-/// Discrete-time `hinfsyn` through the bilinear transform: the continuous problem of
-/// [`bilinear_to_continuous`] is solved (same optimal γ, since the transform preserves the
-/// H∞ norm of every closed loop), its controller mapped back by `c2d(Tustin)` with the inverse
-/// transform, and the result verified again IN DISCRETE TIME on the original plant
-/// (`F_l(P, K)` Schur stable, `robctl_lti::hinfnorm_with` on the unit circle). `x_inf`,
-/// `y_inf` are those of the continuous image.
-fn discrete(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution> {
-    let time = p.sys().time();
-    let pc = bilinear_to_continuous(p)?;
-    let mut sol = hinfsyn(&pc, opts)?;
-    let k = sol
-        .k
-        .c2d(2.0, Discretization::Tustin { prewarp: None })?
-        .relabel_time(time)?;
-    let (cl, v) = verify(p, &k, sol.gamma, opts.verify_rtol)?;
-    match v {
-        Ok(norm) => {
-            sol.history.push(GammaTrial {
-                gamma: sol.gamma,
-                accepted: true,
-                why: format!(
-                    "verified in discrete time (controller mapped back by the inverse bilinear \
-                     transform): F_l(P,K) Schur stable, ‖F_l‖∞ = {norm:.10e}"
-                ),
-            });
-            sol.k = k;
-            sol.closed_loop = cl;
-            sol.verified_norm = norm;
-            Ok(sol)
-        }
-        Err(why) => Err(Error::Verification {
-            why: format!("discrete-time check of the back-transformed controller: {why}"),
-        }),
-    }
 }
