@@ -10,6 +10,10 @@
 //! - A3: `[A − jωI, B2; C1, D12]` full column rank for all real `ω`;
 //! - A4: `[A − jωI, B1; C2, D21]` full row rank for all real `ω`.
 //!
+//! A1, A3 and A4 are decided on the given AND the balanced state coordinates
+//! (`robctl_lti::balance` of `A`) and reported failing only when both agree: the rank
+//! decisions by σ_min depend on the scaling, and a false alarm would refuse a solvable problem
+//! (a wrong pass is caught by the verification of the closed loop).
 //! For A3/A4 the candidate frequencies are `ω = 0`, the imaginary parts of the invariant zeros
 //! of `(A, B2, C1, D12)` (resp. `(A, B1, C2, D21)`) that lie near the imaginary axis
 //! (`robctl_lti::zeros`), and an optional logarithmic grid ([`AssumptionOptions::grid`]; 400
@@ -20,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use robctl_lti::{StateSpace, linalg::eigvals, zeros};
+use robctl_lti::{StateSpace, balance, linalg::eigvals, zeros};
 
 /// Grid size used for A3/A4 when the invariant zeros cannot be computed.
 const FALLBACK_GRID: usize = 400;
@@ -99,7 +103,9 @@ fn pbh_unstabilizable(
     let n = a.nrows();
     let scale = a.norm().max(b.norm()).max(1.0);
     for lam in eigvals(a)? {
-        if lam.re < -tol * scale {
+        // Stable with a margin relative to the mode itself (a lightly damped beam mode at
+        // −4e-5 ± 400j is stable, whatever ‖A‖ is).
+        if lam.re < -tol * lam.norm().max(1.0) {
             continue;
         }
         let mut m = DMatrix::<Complex64>::zeros(n, n + b.ncols());
@@ -184,10 +190,47 @@ fn axis_rank_drop(
 /// K. Zhou, J. C. Doyle, K. Glover, *Robust and Optimal Control* (1996), §17.1;
 /// K. Glover, J. C. Doyle, Systems & Control Letters 11 (1988) 167–172.
 pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Result<()> {
+    if p.sys().time().is_discrete() {
+        // The bilinear map s = (z − 1)/(z + 1) takes the unit circle to the imaginary axis
+        // (θ ↔ ω = tan(θ/2)) and the open disk to the open left half plane: A1–A4 of the
+        // discrete problem are those of its continuous image.
+        return check_assumptions(&crate::hinfsyn::bilinear_to_continuous(p)?, opts).map_err(|e| {
+            match e {
+                Error::Assumption { id, why } => Error::Assumption {
+                    id,
+                    why: format!(
+                        "{why} (discrete plant, checked on its bilinear image s = (z − 1)/(z + 1); \
+                         ω ↔ θ = 2·atan(ω) rad/sample)"
+                    ),
+                },
+                other => other,
+            }
+        });
+    }
     let tol = opts.rank_tol;
-    let (a, b1, b2, c1, c2) = (p.a(), p.b1(), p.b2(), p.c1(), p.c2());
+    // Ranks are invariant under the state similarity x = D x̂; the singular values that decide
+    // them are not, so balance A first (LAPACK dgebal; SLICOT TB01ID does the same for the
+    // whole system) to judge them against comparable row and column norms.
+    let bal = balance(&p.a())?;
+    let dg = DMatrix::from_diagonal(&bal.scale);
+    let dinv = DMatrix::from_diagonal(&bal.scale.map(|v| 1.0 / v));
+    let a = bal.a;
+    let (b1, b2) = (&dinv * p.b1(), &dinv * p.b2());
+    let (c1, c2) = (p.c1() * &dg, p.c2() * &dg);
     let (d12, d21) = (p.d12(), p.d21());
-    if let Some((lam, s)) = pbh_unstabilizable(&a, &b2, tol)? {
+    // A1 on both the balanced and the given coordinates: a mode fails only if both say so
+    // (the rank decision by σ_min depends on the scaling; COMPleib TF1–TF3 pass only unbalanced,
+    // AC10 only balanced).
+    let (a0, b20, c20) = (p.a(), p.b2(), p.c2());
+    let unstab = match pbh_unstabilizable(&a, &b2, tol)? {
+        Some(m) if pbh_unstabilizable(&a0, &b20, tol)?.is_some() => Some(m),
+        _ => None,
+    };
+    let undet = match pbh_unstabilizable(&a.transpose(), &c2.transpose(), tol)? {
+        Some(m) if pbh_unstabilizable(&a0.transpose(), &c20.transpose(), tol)?.is_some() => Some(m),
+        _ => None,
+    };
+    if let Some((lam, s)) = unstab {
         return Err(Error::Assumption {
             id: "A1",
             why: format!(
@@ -197,7 +240,7 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
             ),
         });
     }
-    if let Some((lam, s)) = pbh_unstabilizable(&a.transpose(), &c2.transpose(), tol)? {
+    if let Some((lam, s)) = undet {
         return Err(Error::Assumption {
             id: "A1",
             why: format!(
@@ -215,6 +258,19 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
         (min, max, min > tol * max.max(1.0))
     };
     let (smin, smax, ok) = rank_check(&d12);
+    if d12.nrows() < d12.ncols() {
+        return Err(Error::Assumption {
+            id: "A2",
+            why: format!(
+                "D12 ({}×{}) cannot have full column rank: fewer outputs z ({}) than controls u ({}) \
+                 (singular problem; regularize by adding ε·u to z: HinfOptions::regularize)",
+                d12.nrows(),
+                d12.ncols(),
+                d12.nrows(),
+                d12.ncols()
+            ),
+        });
+    }
     if !ok {
         return Err(Error::Assumption {
             id: "A2",
@@ -227,6 +283,19 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
         });
     }
     let (smin, smax, ok) = rank_check(&d21);
+    if d21.ncols() < d21.nrows() {
+        return Err(Error::Assumption {
+            id: "A2",
+            why: format!(
+                "D21 ({}×{}) cannot have full row rank: fewer disturbances w ({}) than measurements y ({}) \
+                 (singular problem; regularize by adding sensor noise ε·v: HinfOptions::regularize)",
+                d21.nrows(),
+                d21.ncols(),
+                d21.ncols(),
+                d21.nrows()
+            ),
+        });
+    }
     if !ok {
         return Err(Error::Assumption {
             id: "A2",
@@ -238,7 +307,13 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
             ),
         });
     }
-    if let Some((w, s)) = axis_rank_drop(&a, &b2, &c1, &d12, opts)? {
+    // A3/A4, like A1, fail only when both coordinate systems agree.
+    let (b10, c10) = (p.b1(), p.c1());
+    let a3 = match axis_rank_drop(&a, &b2, &c1, &d12, opts)? {
+        Some(m) if axis_rank_drop(&a0, &b20, &c10, &d12, opts)?.is_some() => Some(m),
+        _ => None,
+    };
+    if let Some((w, s)) = a3 {
         return Err(Error::Assumption {
             id: "A3",
             why: format!(
@@ -247,7 +322,11 @@ pub fn check_assumptions(p: &GeneralizedPlant, opts: &AssumptionOptions) -> Resu
             ),
         });
     }
-    if let Some((w, s)) = axis_rank_drop(&a, &b1, &c2, &d21, opts)? {
+    let a4 = match axis_rank_drop(&a, &b1, &c2, &d21, opts)? {
+        Some(m) if axis_rank_drop(&a0, &b10, &c20, &d21, opts)?.is_some() => Some(m),
+        _ => None,
+    };
+    if let Some((w, s)) = a4 {
         return Err(Error::Assumption {
             id: "A4",
             why: format!(

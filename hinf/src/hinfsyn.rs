@@ -25,12 +25,13 @@
 pub(crate) mod controller;
 pub(crate) mod normalize;
 mod riccati;
+mod sign;
 
 use crate::assumptions::{AssumptionOptions, check_assumptions};
 use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
-use robctl_lti::{StateSpace, hinfnorm_with};
+use robctl_lti::{Discretization, StateSpace, TimeBase, hinfnorm_with};
 
 /// How often γ is raised when the verification fails (k = 1..=20, see the module docs).
 const MAX_RAISES: i32 = 20;
@@ -55,10 +56,12 @@ pub struct HinfOptions {
     /// central controller is ill-conditioned (`I − γ⁻²Y∞X∞` nearly singular) and the computed
     /// closed loop can exceed γ by more than rounding; γ is then raised until the check holds.
     pub verify_rtol: f64,
-    /// Regularization of singular problems (A2 failing): with `Some(ε)`, `ε·u` is appended to
-    /// `z` and `ε·v` (new disturbances) to `y`, so `D12`, `D21` get full rank; the controller
-    /// of this augmented plant is then verified on the ORIGINAL plant (whose closed loop is a
-    /// sub-block, so its norm is not larger). Default `None`.
+    /// Regularization of singular problems (A2, A3 or A4 failing): with `Some(ε)` (absolute,
+    /// so scale `z` and `w` to unit size first), `ε·u` is appended to `z` and `ε·v` (new
+    /// disturbances) to `y`, so `D12`, `D21` get full rank; if A3/A4 still fail, `ε·x` is also
+    /// appended to `z` and state noise `ε·ξ` to `ẋ` (the regularization of the COMPleib
+    /// references). The controller of this augmented plant is then verified on the ORIGINAL
+    /// plant (whose closed loop is a sub-block, so its norm is not larger). Default `None`.
     pub regularize: Option<f64>,
     /// Tolerances of the assumption checks.
     pub assumptions: AssumptionOptions,
@@ -150,8 +153,12 @@ fn verify(
     gamma: f64,
     tol: f64,
 ) -> Result<(StateSpace, std::result::Result<f64, String>)> {
+    // On the closed loop as formed (not balanced first: balancing moved the computed norm of
+    // near-optimal controllers by up to 4e-6 relative, so γ was raised past the peer-case
+    // tolerance; see refs_hinfsyn).
     let cl = p.sys().lft(k)?;
-    if let Some(pole) = cl.poles()?.into_iter().find(|z| z.re >= 0.0) {
+    let time = cl.time();
+    if let Some(pole) = cl.poles()?.into_iter().find(|z| !time.is_stable_pole(*z)) {
         return Ok((
             cl,
             Err(format!(
@@ -183,6 +190,12 @@ fn verify(
 ///
 /// `D11 ≠ 0` and `D22 ≠ 0` are handled (Glover–Doyle general formulas; loop shifting).
 ///
+/// Discrete-time plants are solved through the bilinear transform `s = (z − 1)/(z + 1)`, which
+/// preserves stability and every H∞ norm, so the optimal γ is the same: the γ-iteration runs
+/// on the continuous image, each controller is mapped back and verified IN DISCRETE TIME on
+/// `p` (Schur-stable closed loop, norm on the unit circle), γ raised when that check fails;
+/// `x_inf`, `y_inf` and the bracket are those of the continuous image.
+///
 /// # Errors
 /// [`Error::Assumption`] naming A1–A4 when a standing assumption fails;
 /// [`Error::Infeasible`] when the fixed `opts.gamma` (or every γ up to `gamma_max`/1e12·start)
@@ -208,10 +221,45 @@ fn verify(
 #[doc(alias = "SB10FD")]
 pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution> {
     check_options(opts)?;
-    if let Some(eps) = opts.regularize {
-        return regularized(p, opts, eps);
+    if p.sys().time().is_discrete() {
+        // Discrete time through the bilinear transform, every controller mapped back and
+        // verified in discrete time on `p` (see `bilinear_to_continuous`).
+        return synthesize(&bilinear_to_continuous(p)?, opts, Some(p));
     }
-    check_assumptions(p, &opts.assumptions)?;
+    synthesize(p, opts, None)
+}
+
+/// `k` of the continuous problem as the controller of the plant that is verified: `k` itself,
+/// or, for a discrete `orig`, its inverse bilinear image `z = (1 + s)/(1 − s)` with `orig`'s
+/// sample time.
+fn back_to(orig: Option<&GeneralizedPlant>, k: StateSpace) -> Result<StateSpace> {
+    match orig {
+        None => Ok(k),
+        Some(pd) => Ok(k
+            .c2d(2.0, Discretization::Tustin { prewarp: None })?
+            .relabel_time(pd.sys().time())?),
+    }
+}
+
+/// The γ-iteration of [`hinfsyn`] on the continuous plant `p`; with `orig = Some(pd)` (`p` the
+/// bilinear image of the discrete `pd`) every controller is mapped back by [`back_to`] and
+/// verified in discrete time on `pd`, and γ is raised as usual when that check fails.
+fn synthesize(
+    p: &GeneralizedPlant,
+    opts: &HinfOptions,
+    orig: Option<&GeneralizedPlant>,
+) -> Result<HinfSolution> {
+    if let Some(eps) = opts.regularize {
+        return regularized(p, opts, eps, orig);
+    }
+    // A discrete `orig` is checked on its bilinear image (`p`), with the message saying so.
+    check_assumptions(orig.unwrap_or(p), &opts.assumptions)?;
+    let target = orig.unwrap_or(p);
+    let where_ = if orig.is_some() {
+        " in discrete time (controller mapped back by the inverse bilinear transform)"
+    } else {
+        ""
+    };
     let n = normalize::normalize(p)?;
     let mut history = Vec::new();
     let test = |g: f64, history: &mut Vec<GammaTrial>| -> Result<Option<riccati::Riccatis>> {
@@ -244,7 +292,13 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
             }
         }
     } else {
-        let mut lo = gd.max(opts.gamma_min.unwrap_or(0.0));
+        // A D11 bound at rounding level (COMPleib NN10: 1e-303) is no scale for the start.
+        let gd_start = if gd <= 1e-12 * (1.0 + n.d11.norm()) {
+            0.0
+        } else {
+            gd
+        };
+        let mut lo = gd_start.max(opts.gamma_min.unwrap_or(0.0));
         // Upper end: the given one or doubling from a scale-aware start.
         let mut hi = opts
             .gamma_max
@@ -331,8 +385,9 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
                 None => continue,
             }
         }
-        let k =
-            controller::central(&n, &ric, gamma).and_then(|k0| controller::to_original(&n, &k0));
+        let k = controller::central(&n, &ric, gamma)
+            .and_then(|k0| controller::to_original(&n, &k0))
+            .and_then(|k| back_to(orig, k));
         let k = match k {
             Ok(k) => k,
             Err(e) => {
@@ -345,14 +400,14 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
                 continue;
             }
         };
-        let (cl, v) = verify(p, &k, gamma, vtol)?;
+        let (cl, v) = verify(target, &k, gamma, vtol)?;
         match v {
             Ok(norm) => {
                 history.push(GammaTrial {
                     gamma,
                     accepted: true,
                     why: format!(
-                        "verified: F_l(P,K) stable, ‖F_l‖∞ = {norm:.10e} ≤ γ(1+{vtol:.0e})"
+                        "verified{where_}: F_l(P,K) stable, ‖F_l‖∞ = {norm:.10e} ≤ γ(1+{vtol:.0e})"
                     ),
                 });
                 return Ok(HinfSolution {
@@ -370,7 +425,7 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
                 history.push(GammaTrial {
                     gamma,
                     accepted: false,
-                    why: format!("verification: {why}"),
+                    why: format!("verification{where_}: {why}"),
                 });
                 last_why = why;
             }
@@ -386,33 +441,64 @@ pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution>
     })
 }
 
+/// The ε-regularized plant of [`HinfOptions::regularize`]: inputs `[w; v; (ξ); u]`, outputs
+/// `[z; ε·u; (ε·x); y]`, with `y = C2 x + D21 w + ε·v + D22 u` and, when `state` is set, the
+/// state noise `ε·ξ` in `ẋ` and `ε·x` in `z` (these make the imaginary-axis rank conditions
+/// A3/A4 hold as well: an axis zero of `(A, B2, C1, D12)` needs `u = 0` and then an
+/// unobservable axis mode of `([C1; εI], A)`, which is impossible).
+fn regularized_plant(p: &GeneralizedPlant, eps: f64, state: bool) -> Result<GeneralizedPlant> {
+    let (nw, nz, nu, ny, nx) = (p.nw(), p.nz(), p.ncon(), p.nmeas(), p.nx());
+    let nxi = if state { nx } else { 0 };
+    let (nw2, nz2) = (nw + ny + nxi, nz + nu + nxi);
+    let mut b = DMatrix::zeros(nx, nw2 + nu);
+    b.columns_mut(0, nw).copy_from(&p.b1());
+    b.columns_mut(nw2, nu).copy_from(&p.b2());
+    let mut c = DMatrix::zeros(nz2 + ny, nx);
+    c.rows_mut(0, nz).copy_from(&p.c1());
+    c.rows_mut(nz2, ny).copy_from(&p.c2());
+    let mut d = DMatrix::zeros(nz2 + ny, nw2 + nu);
+    d.view_mut((0, 0), (nz, nw)).copy_from(&p.d11());
+    d.view_mut((0, nw2), (nz, nu)).copy_from(&p.d12());
+    d.view_mut((nz2, 0), (ny, nw)).copy_from(&p.d21());
+    d.view_mut((nz2, nw2), (ny, nu)).copy_from(&p.d22());
+    for i in 0..nu {
+        d[(nz + i, nw2 + i)] = eps;
+    }
+    for i in 0..ny {
+        d[(nz2 + i, nw + i)] = eps;
+    }
+    for i in 0..nxi {
+        b[(i, nw + ny + i)] = eps;
+        c[(nz + nu + i, i)] = eps;
+    }
+    GeneralizedPlant::new(StateSpace::new(p.a(), b, c, d)?, ny, nu)
+}
+
 /// `hinfsyn` on the ε-regularized plant, verified on the original one (see
-/// [`HinfOptions::regularize`]).
-fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<HinfSolution> {
+/// [`HinfOptions::regularize`]; for a discrete `orig`, `p` is its bilinear image and the
+/// controller is mapped back and verified on `orig`).
+fn regularized(
+    p: &GeneralizedPlant,
+    opts: &HinfOptions,
+    eps: f64,
+    orig: Option<&GeneralizedPlant>,
+) -> Result<HinfSolution> {
     if !(eps.is_finite() && eps > 0.0) {
         return Err(Error::Argument {
             what: "HinfOptions::regularize".into(),
             why: format!("ε must be finite and positive, got {eps}"),
         });
     }
-    let (nw, nz, nu, ny, nx) = (p.nw(), p.nz(), p.ncon(), p.nmeas(), p.nx());
-    // Inputs [w; v; u] (v: ny new disturbances), outputs [z; e; y] (e = ε·u, nu new outputs).
-    let mut b = DMatrix::zeros(nx, nw + ny + nu);
-    b.columns_mut(0, nw).copy_from(&p.b1());
-    b.columns_mut(nw + ny, nu).copy_from(&p.b2());
-    let mut c = DMatrix::zeros(nz + nu + ny, nx);
-    c.rows_mut(0, nz).copy_from(&p.c1());
-    c.rows_mut(nz + nu, ny).copy_from(&p.c2());
-    let mut d = DMatrix::zeros(nz + nu + ny, nw + ny + nu);
-    d.view_mut((0, 0), (nz, nw)).copy_from(&p.d11());
-    d.view_mut((0, nw + ny), (nz, nu)).copy_from(&p.d12());
-    d.view_mut((nz, nw + ny), (nu, nu)).fill_with_identity();
-    d.view_mut((nz + nu, 0), (ny, nw)).copy_from(&p.d21());
-    d.view_mut((nz + nu, nw), (ny, ny)).fill_with_identity();
-    d.view_mut((nz + nu, nw + ny), (ny, nu)).copy_from(&p.d22());
-    d.view_mut((nz, nw + ny), (nu, nu)).scale_mut(eps);
-    d.view_mut((nz + nu, nw), (ny, ny)).scale_mut(eps);
-    let aug = GeneralizedPlant::new(StateSpace::new(p.a(), b, c, d)?, ny, nu)?;
+    // ε on D12/D21 first; the state terms only when A3/A4 still fail (the smaller change).
+    let mut aug = regularized_plant(p, eps, false)?;
+    let mut state = false;
+    if let Err(Error::Assumption {
+        id: "A3" | "A4", ..
+    }) = check_assumptions(&aug, &opts.assumptions)
+    {
+        aug = regularized_plant(p, eps, true)?;
+        state = true;
+    }
     let mut sol = hinfsyn(
         &aug,
         &HinfOptions {
@@ -420,20 +506,44 @@ fn regularized(p: &GeneralizedPlant, opts: &HinfOptions, eps: f64) -> Result<Hin
             ..opts.clone()
         },
     )?;
-    let (cl, v) = verify(p, &sol.k, sol.gamma, opts.verify_rtol)?;
+    let k = back_to(orig, sol.k.clone())?;
+    let (cl, v) = verify(orig.unwrap_or(p), &k, sol.gamma, opts.verify_rtol)?;
+    let what = if state {
+        "ε·u, ε·v, ε·x, ε·ξ"
+    } else {
+        "ε·u, ε·v"
+    };
     match v {
         Ok(norm) => {
             sol.history.push(GammaTrial {
                 gamma: sol.gamma,
                 accepted: true,
-                why: format!("verified on the original (unregularized, ε = {eps:e}) plant: ‖F_l‖∞ = {norm:.10e}"),
+                why: format!(
+                    "verified on the original plant (regularized with {what}, ε = {eps:e}): ‖F_l‖∞ = {norm:.10e}"
+                ),
             });
+            sol.k = k;
             sol.closed_loop = cl;
             sol.verified_norm = norm;
             Ok(sol)
         }
         Err(why) => Err(Error::Verification {
-            why: format!("on the original plant (ε = {eps:e}): {why}"),
+            why: format!("on the original plant (regularized with {what}, ε = {eps:e}): {why}"),
         }),
     }
+}
+
+/// The bilinear (Tustin) image `s = (z − 1)/(z + 1)` of a discrete plant: `robctl_lti`'s
+/// `d2c(Tustin)` after relabelling the sample time to 2 (so the map does not depend on `dt`).
+/// It maps the unit circle onto the imaginary axis (`z = e^{jθ}` ↔ `s = j·tan(θ/2)`) and the
+/// open unit disk onto the open left half plane, so it preserves H∞ norms EXACTLY (the same
+/// values are taken on the boundary) and internal stability; lower LFTs commute with it (a
+/// change of the frequency variable in every transfer function).
+pub(crate) fn bilinear_to_continuous(p: &GeneralizedPlant) -> Result<GeneralizedPlant> {
+    let sys = p
+        .sys()
+        .clone()
+        .relabel_time(TimeBase::discrete(2.0)?)?
+        .d2c(Discretization::Tustin { prewarp: None })?;
+    GeneralizedPlant::new(sys, p.nmeas(), p.ncon())
 }
