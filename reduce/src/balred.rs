@@ -1,5 +1,9 @@
 //! Balanced truncation (square-root and balancing-free square-root) and singular
-//! perturbation approximation, for stable and unstable continuous-time models.
+//! perturbation approximation, for stable and unstable continuous- and discrete-time models.
+//!
+//! Discrete time needs nothing new for truncation: the discrete Gramians' factors enter the
+//! same projections, and the bound `2·Σ_{i>r} σᵢ` holds as well (Al-Saggaf & Franklin 1987).
+//! Singular perturbation residualizes at `z = 1` instead of `s = 0` (`AB09BX`).
 //!
 //! # References
 //! - B. C. Moore, "Principal component analysis in linear systems", IEEE TAC 26 (1981) 17–32.
@@ -10,14 +14,16 @@
 //!   Int. J. Control 50 (1989) 1379–1405.
 //! - K. Glover, Int. J. Control 39 (1984) 1115–1193 (the bound `2·Σ_{i>r} σᵢ`, Thm 9.7 /
 //!   Enns 1984).
-//! - SLICOT `AB09AD` (BT), `AB09BD` (SPA), `AB09MD` / `AB09ND` (unstable systems).
+//! - U. M. Al-Saggaf, G. F. Franklin, "An error bound for a discrete reduced order model of a
+//!   linear multivariable system", IEEE TAC 32 (1987) 815–819 (discrete-time bound).
+//! - SLICOT `AB09AD` (BT), `AB09BD` / `AB09BX` (SPA), `AB09MD` / `AB09ND` (unstable systems).
 
 use nalgebra::DMatrix;
 use robctl_lti::{StateSpace, hinfnorm};
 
-use crate::decompose::check_continuous;
+use crate::decompose::{check_alpha, default_alpha};
 use crate::error::{Error, Result};
-use crate::hsvd::{SqrtFactors, check_alpha, stable_part};
+use crate::hsvd::{SqrtFactors, stable_part};
 
 /// How the order of the reduced model is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -114,7 +120,13 @@ pub(crate) fn sqrt_bt(gs: &StateSpace, f: &SqrtFactors, r: usize) -> Result<Stat
         tl.row_mut(k).scale_mut(*w);
         tr.column_mut(k).scale_mut(*w);
     }
-    Ok(StateSpace::new(&tl * a * &tr, &tl * b, c * &tr, d.clone())?)
+    Ok(StateSpace::with_time(
+        &tl * a * &tr,
+        &tl * b,
+        c * &tr,
+        d.clone(),
+        gs.time(),
+    )?)
 }
 
 /// Balancing-free square-root truncation (Varga 1991): orthonormal bases `X` of `S V₁` and
@@ -123,11 +135,12 @@ fn bf_bt(gs: &StateSpace, f: &SqrtFactors, r: usize) -> Result<StateSpace> {
     let (a, b, c, d) = gs.matrices();
     if r == 0 {
         let (m, p) = (gs.nu(), gs.ny());
-        return Ok(StateSpace::new(
+        return Ok(StateSpace::with_time(
             DMatrix::zeros(0, 0),
             DMatrix::zeros(0, m),
             DMatrix::zeros(p, 0),
             d.clone(),
+            gs.time(),
         )?);
     }
     let x = (&f.s * f.v.columns(0, r)).qr().q();
@@ -145,12 +158,13 @@ fn bf_bt(gs: &StateSpace, f: &SqrtFactors, r: usize) -> Result<StateSpace> {
             });
         }
     };
-    Ok(StateSpace::new(ar, br, c * &x, d.clone())?)
+    Ok(StateSpace::with_time(ar, br, c * &x, d.clone(), gs.time())?)
 }
 
 /// Singular perturbation of the balanced minimal realization `(A, B, C, D)` of order `nmin`
 /// at `r`: `Ar = A₁₁ − A₁₂A₂₂⁻¹A₂₁`, `Br = B₁ − A₁₂A₂₂⁻¹B₂`, `Cr = C₁ − C₂A₂₂⁻¹A₂₁`,
-/// `Dr = D − C₂A₂₂⁻¹B₂` (Liu & Anderson 1989, eq. (2.4)).
+/// `Dr = D − C₂A₂₂⁻¹B₂` (Liu & Anderson 1989, eq. (2.4)). Discrete time residualizes at
+/// `z = 1`: `A₂₂` is replaced by `A₂₂ − I` in these formulas (SLICOT `AB09BX`), so `Gr(1) = G(1)`.
 fn spa(bal: &StateSpace, r: usize) -> Result<StateSpace> {
     let (a, b, c, d) = bal.matrices();
     let n = bal.nx();
@@ -161,7 +175,13 @@ fn spa(bal: &StateSpace, r: usize) -> Result<StateSpace> {
     let a11 = a.view((0, 0), (r, r));
     let a12 = a.view((0, r), (r, k));
     let a21 = a.view((r, 0), (k, r)).into_owned();
-    let a22 = a.view((r, r), (k, k)).into_owned();
+    let mut a22 = a.view((r, r), (k, k)).into_owned();
+    if bal.time().is_discrete() {
+        // x₂(t+1) = x₂(t) at steady state: 0 = (A₂₂ − I)x₂ + A₂₁x₁ + B₂u.
+        for i in 0..k {
+            a22[(i, i)] -= 1.0;
+        }
+    }
     let b1 = b.rows(0, r);
     let b2 = b.rows(r, k).into_owned();
     let c1 = c.columns(0, r);
@@ -176,16 +196,17 @@ fn spa(bal: &StateSpace, r: usize) -> Result<StateSpace> {
             });
         }
     };
-    Ok(StateSpace::new(
+    Ok(StateSpace::with_time(
         a11 - a12 * &xa,
         b1 - a12 * &xb,
         c1 - c2 * &xa,
         d - c2 * &xb,
+        bal.time(),
     )?)
 }
 
-/// Balanced-truncation model reduction with the stability boundary `alpha = 0`
-/// ([`balred_with`]).
+/// Balanced-truncation model reduction with the default stability boundary ([`balred_with`]):
+/// `alpha = 0` in continuous time, the unit circle `alpha = 1` in discrete time.
 ///
 /// # Errors
 /// As [`balred_with`].
@@ -213,7 +234,7 @@ fn spa(bal: &StateSpace, r: usize) -> Result<StateSpace> {
 #[doc(alias = "AB09MD")]
 #[doc(alias = "balreal")]
 pub fn balred(sys: &StateSpace, order: Order, method: Method) -> Result<Reduced> {
-    balred_with(sys, order, method, 0.0)
+    balred_with(sys, order, method, default_alpha(sys))
 }
 
 /// Reduces `G = Gs + Gu` to `Gr = Gsr + Gu`: `Gs` (poles with `Re λ < alpha`) by balanced
@@ -226,8 +247,11 @@ pub fn balred(sys: &StateSpace, order: Order, method: Method) -> Result<Reduced>
 /// balanced minimal realization (Liu & Anderson 1989). `Dr = D` for truncation. The result
 /// carries `σ_{r+1} ≤ ‖G − Gr‖∞ ≤ 2·Σ_{i>r} σᵢ` and the achieved error by `hinfnorm`.
 ///
+/// Discrete time: `alpha` is a radius in `(0, 1]`, the Gramians are the discrete ones and
+/// singular perturbation matches `G` at `z = 1`; the bounds are the same.
+///
 /// # Errors
-/// [`Error::Argument`] for a discrete-time model, `alpha > 0`, an order below the number of
+/// [`Error::Argument`] for `alpha` outside its range, an order below the number of
 /// unstable poles or a negative tolerance; [`Error::Lti`] / [`Error::Numerical`] from the
 /// decomposition, the factors or the H∞ norm.
 ///
@@ -247,8 +271,7 @@ pub fn balred(sys: &StateSpace, order: Order, method: Method) -> Result<Reduced>
 /// # References
 /// As [`balred`].
 pub fn balred_with(sys: &StateSpace, order: Order, method: Method, alpha: f64) -> Result<Reduced> {
-    check_continuous(sys, "sys (balred)")?;
-    check_alpha(alpha, "alpha (balred)")?;
+    check_alpha(alpha, sys.time(), "alpha (balred)")?;
     let split = stable_part(sys, alpha)?;
     let n_unstable = split.n_unstable();
     let (gs, gu) = (split.gs, split.gu);

@@ -1,4 +1,8 @@
-//! Additive stable/antistable decomposition `G = Gs + Gu` of a continuous-time model.
+//! Additive stable/antistable decomposition `G = Gs + Gu` of a continuous- or discrete-time
+//! model.
+//!
+//! The stability boundary `alpha` is `Re λ = alpha` (`alpha ≤ 0`) in continuous time and
+//! `|λ| = alpha` (`0 < alpha ≤ 1`) in discrete time, as in SLICOT `AB09MD`.
 //!
 //! # References
 //! - C.-S. Hsu, D. Hou, "Reducing unstable linear control systems via real Schur
@@ -8,7 +12,7 @@
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use robctl_lti::{RealSchur, StateSpace, sylvester};
+use robctl_lti::{RealSchur, StateSpace, TimeBase, sylvester};
 
 use crate::error::{Error, Result};
 
@@ -35,27 +39,57 @@ pub struct StableDecomposition {
     pub check: f64,
 }
 
-/// Whether `λ` lies in the stable region `Re λ < alpha` by more than the boundary margin.
-pub(crate) fn is_stable_strict(l: Complex64, alpha: f64) -> bool {
-    l.re < alpha - BOUNDARY_TOL * l.norm().max(1.0)
+/// Signed distance of `λ` from the boundary, positive on the unstable side: `Re λ − alpha`
+/// (continuous) or `|λ| − alpha` (discrete).
+fn boundary_distance(l: Complex64, alpha: f64, time: TimeBase) -> f64 {
+    if time.is_discrete() {
+        l.norm() - alpha
+    } else {
+        l.re - alpha
+    }
 }
 
-pub(crate) fn is_near_boundary(l: Complex64, alpha: f64) -> bool {
-    (l.re - alpha).abs() <= BOUNDARY_TOL * l.norm().max(1.0)
+/// Whether `λ` lies in the stable region (`Re λ < alpha`, or `|λ| < alpha` in discrete time)
+/// by more than the boundary margin.
+pub(crate) fn is_stable_strict(l: Complex64, alpha: f64, time: TimeBase) -> bool {
+    boundary_distance(l, alpha, time) < -BOUNDARY_TOL * l.norm().max(1.0)
 }
 
-pub(crate) fn check_continuous(sys: &StateSpace, what: &str) -> Result<()> {
-    if sys.time().is_discrete() {
+pub(crate) fn is_near_boundary(l: Complex64, alpha: f64, time: TimeBase) -> bool {
+    boundary_distance(l, alpha, time).abs() <= BOUNDARY_TOL * l.norm().max(1.0)
+}
+
+/// The default boundary: `alpha = 0` (imaginary axis) in continuous time, `alpha = 1` (unit
+/// circle) in discrete time.
+pub(crate) fn default_alpha(sys: &StateSpace) -> f64 {
+    if sys.time().is_discrete() { 1.0 } else { 0.0 }
+}
+
+/// Checks the stability boundary against the model's time base (SLICOT `AB09MD`): finite and
+/// `≤ 0` in continuous time, in `(0, 1]` in discrete time (`0` would declare every pole
+/// unstable).
+pub(crate) fn check_alpha(alpha: f64, time: TimeBase, what: &str) -> Result<()> {
+    let ok = if time.is_discrete() {
+        alpha > 0.0 && alpha <= 1.0
+    } else {
+        alpha.is_finite() && alpha <= 0.0
+    };
+    if !ok {
+        let rule = if time.is_discrete() {
+            "a radius in (0, 1] for a discrete-time model"
+        } else {
+            "finite and ≤ 0 for a continuous-time model"
+        };
         return Err(Error::Argument {
             what: what.into(),
-            why: "only continuous-time models are supported (discrete-time model given)".into(),
+            why: format!("the stability boundary must be {rule} (SLICOT AB09MD), got {alpha}"),
         });
     }
     Ok(())
 }
 
-/// Splits `G` into `Gs + Gu`, `Gs` holding the poles with `Re λ < alpha` (MATLAB's
-/// `stabsep`, SLICOT `TB01KD`).
+/// Splits `G` into `Gs + Gu`, `Gs` holding the poles with `Re λ < alpha` (continuous) or
+/// `|λ| < alpha` (discrete) (MATLAB's `stabsep`, SLICOT `TB01KD`).
 ///
 /// Steps (Hsu & Hou 1991, TB01KD): real Schur form `A = Q T Qᵀ` reordered so the stable
 /// eigenvalues lead, `T = [T₁₁ T₁₂; 0 T₂₂]`; the Sylvester equation `T₁₁X − XT₂₂ = −T₁₂`;
@@ -64,7 +98,8 @@ pub(crate) fn check_continuous(sys: &StateSpace, what: &str) -> Result<()> {
 /// and are listed in `near_boundary`. The sum is checked at three complex frequencies.
 ///
 /// # Errors
-/// [`Error::Argument`] for a discrete-time model or a non-finite `alpha`;
+/// [`Error::Argument`] for `alpha` outside its range (finite `≤ 0` in continuous time, a
+/// radius in `(0, 1]` in discrete time);
 /// [`Error::Lti`] when the Schur reordering or the Sylvester solve fails (stable and
 /// unstable eigenvalues too close to separate); [`Error::Numerical`] when the a posteriori
 /// check exceeds `1e-6`.
@@ -88,8 +123,10 @@ pub(crate) fn check_continuous(sys: &StateSpace, what: &str) -> Result<()> {
 /// Hsu & Hou (1991); SLICOT `TB01KD`.
 #[doc(alias = "TB01KD")]
 pub fn stabsep(sys: &StateSpace, alpha: f64) -> Result<StableDecomposition> {
-    check_continuous(sys, "sys (stabsep)")?;
-    if !alpha.is_finite() {
+    let time = sys.time();
+    if time.is_discrete() {
+        check_alpha(alpha, time, "alpha (stabsep)")?;
+    } else if !alpha.is_finite() {
         return Err(Error::Argument {
             what: "alpha (stabsep)".into(),
             why: format!("the stability boundary must be finite, got {alpha}"),
@@ -101,9 +138,9 @@ pub fn stabsep(sys: &StateSpace, alpha: f64) -> Result<StableDecomposition> {
     let near_boundary: Vec<Complex64> = schur
         .eigenvalues()
         .into_iter()
-        .filter(|&l| is_near_boundary(l, alpha))
+        .filter(|&l| is_near_boundary(l, alpha, time))
         .collect();
-    let ns = schur.reorder_by(|l| is_stable_strict(l, alpha))?;
+    let ns = schur.reorder_by(|l| is_stable_strict(l, alpha, time))?;
     let (q, t) = (&schur.q, &schur.t);
     let nu = n - ns;
     let t11 = t.view((0, 0), (ns, ns)).into_owned();
@@ -141,15 +178,15 @@ pub fn stabsep(sys: &StateSpace, alpha: f64) -> Result<StableDecomposition> {
     })
 }
 
-/// A model with `sys`'s time base and signal names and new matrices.
+/// A model with `sys`'s time base and new matrices.
 pub(crate) fn sys_like(
-    _sys: &StateSpace,
+    sys: &StateSpace,
     a: DMatrix<f64>,
     b: DMatrix<f64>,
     c: DMatrix<f64>,
     d: DMatrix<f64>,
 ) -> Result<StateSpace> {
-    Ok(StateSpace::new(a, b, c, d)?)
+    Ok(StateSpace::with_time(a, b, c, d, sys.time())?)
 }
 
 /// `max_k ‖G₁(s_k) + G₂(s_k) − G(s_k)‖_F / max(‖G(s_k)‖_F, tiny)` at three points beyond the
@@ -189,15 +226,21 @@ mod tests {
     }
 
     #[test]
-    fn discrete_is_rejected() {
+    fn discrete_split_by_unit_circle() {
+        // Poles 0.5 (stable) and 2 (unstable) in discrete time.
         let g = StateSpace::new_discrete(
-            dmatrix![0.5],
-            dmatrix![1.0],
-            dmatrix![1.0],
+            dmatrix![0.5, 1.0; 0.0, 2.0],
+            dmatrix![0.0; 1.0],
+            dmatrix![1.0, 1.0],
             dmatrix![0.0],
             0.1,
         )
         .unwrap();
+        let dec = stabsep(&g, 1.0).unwrap();
+        assert_eq!((dec.stable.nx(), dec.unstable.nx()), (1, 1));
+        assert!(dec.stable.time().is_discrete() && dec.unstable.time().is_discrete());
+        assert!((dec.stable.a()[(0, 0)] - 0.5).abs() < 1e-15);
+        assert!(dec.check < 1e-14);
         assert!(matches!(stabsep(&g, 0.0), Err(Error::Argument { .. })));
     }
 }

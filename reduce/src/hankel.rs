@@ -1,4 +1,9 @@
-//! Optimal Hankel-norm approximation of a continuous-time model.
+//! Optimal Hankel-norm approximation of a continuous- or discrete-time model.
+//!
+//! A discrete-time stable part is carried to continuous time by the bilinear map
+//! `z = (1 + s)/(1 − s)` (see `bilinear.rs`), which preserves the Hankel singular values and
+//! the L∞ norm of every error; the continuous approximation is mapped back (as `AB09CD` does
+//! for `DICO = 'D'`). The optimality and the bounds therefore carry over unchanged.
 //!
 //! # References
 //! - K. Glover, "All optimal Hankel-norm approximations of linear multivariable systems and
@@ -13,9 +18,10 @@ use nalgebra::DMatrix;
 use robctl_lti::StateSpace;
 
 use crate::balred::{Order, Reduced, finish, sqrt_bt, stable_order};
-use crate::decompose::{check_continuous, stabsep};
+use crate::bilinear;
+use crate::decompose::{check_alpha, default_alpha, stabsep};
 use crate::error::{Error, Result};
-use crate::hsvd::{SqrtFactors, check_alpha, stable_part};
+use crate::hsvd::{SqrtFactors, stable_part};
 
 /// Relative gap below which two Hankel singular values count as one value of higher
 /// multiplicity: `|σᵢ − σ| ≤ MULTIPLICITY_TOL·σ`. Theorem 6.3 divides by `σᵢ² − σ²`, so a
@@ -67,8 +73,8 @@ fn hna_bound(sig: &[f64], r: usize) -> (f64, usize) {
     (s + 2.0 * distinct_tail(sig, r + k), k)
 }
 
-/// Optimal Hankel-norm approximation with the stability boundary `alpha = 0`
-/// ([`hankelmr_with`]).
+/// Optimal Hankel-norm approximation with the default stability boundary ([`hankelmr_with`]):
+/// `alpha = 0` in continuous time, the unit circle `alpha = 1` in discrete time.
 ///
 /// # Errors
 /// As [`hankelmr_with`].
@@ -92,7 +98,7 @@ fn hna_bound(sig: &[f64], r: usize) -> (f64, usize) {
 /// Glover (1984); SLICOT `AB09CD`.
 #[doc(alias = "AB09CD")]
 pub fn hankelmr(sys: &StateSpace, order: Order) -> Result<HankelApprox> {
-    hankelmr_with(sys, order, 0.0)
+    hankelmr_with(sys, order, default_alpha(sys))
 }
 
 /// Optimal Hankel-norm approximation `Gh = Gsh + Gu` of `G = Gs + Gu` (Glover 1984; SLICOT
@@ -105,6 +111,10 @@ pub fn hankelmr(sys: &StateSpace, order: Order) -> Result<HankelApprox> {
 /// `Ĉ = C₁Σ₁ + σUB₁ᵀ`, `D̂ = D − σU`, `B₂ = −C₂ᵀU`); then `Gsh` is the stable part of `Ĝ`
 /// by [`stabsep`] (§8), which must have exactly `r` states. An order inside a cluster of
 /// equal σ is lowered to the cluster's start (as `AB09CD` does).
+///
+/// Discrete time (`alpha` a radius in `(0, 1]`): `Gs` is mapped to continuous time by the
+/// bilinear map `z = (1 + s)/(1 − s)`, which preserves the Hankel singular values and the L∞
+/// norm of every error, approximated there, and mapped back; the bounds are the same.
 ///
 /// # Errors
 /// [`Error::Argument`] as for [`crate::balred_with`]; [`Error::Numerical`] when the stable
@@ -126,12 +136,26 @@ pub fn hankelmr(sys: &StateSpace, order: Order) -> Result<HankelApprox> {
 /// # References
 /// As [`hankelmr`].
 pub fn hankelmr_with(sys: &StateSpace, order: Order, alpha: f64) -> Result<HankelApprox> {
-    check_continuous(sys, "sys (hankelmr)")?;
-    check_alpha(alpha, "alpha (hankelmr)")?;
+    check_alpha(alpha, sys.time(), "alpha (hankelmr)")?;
     let split = stable_part(sys, alpha)?;
     let n_unstable = split.n_unstable();
     let (gs, gu) = (split.gs, split.gu);
-    let f = SqrtFactors::new(&gs)?;
+    let time = gs.time();
+    // The approximation is computed in continuous time (Glover's Theorem 6.3 is stated
+    // there); `back` returns a continuous result to the model's time base.
+    let gc = if time.is_discrete() {
+        bilinear::d2c(&gs)?
+    } else {
+        gs.clone()
+    };
+    let back = |g: StateSpace| -> Result<StateSpace> {
+        if time.is_discrete() {
+            bilinear::c2d(&g, time)
+        } else {
+            Ok(g)
+        }
+    };
+    let f = SqrtFactors::new(&gc)?;
     let nmin = f.minimal_order();
     let sigma = f.sigma.clone();
     let sig = &sigma[..nmin];
@@ -148,9 +172,9 @@ pub fn hankelmr_with(sys: &StateSpace, order: Order, alpha: f64) -> Result<Hanke
     while r > 0 && r < nmin && (sig[r - 1] - sig[r]).abs() <= MULTIPLICITY_TOL * sig[r - 1] {
         r -= 1;
     }
-    let bal = sqrt_bt(&gs, &f, nmin)?;
+    let bal = sqrt_bt(&gc, &f, nmin)?;
     if r >= nmin {
-        let reduced = finish(&gs, bal, gu, sigma, n_unstable, nmin, 0.0)?;
+        let reduced = finish(&gs, back(bal)?, gu, sigma, n_unstable, nmin, 0.0)?;
         return Ok(HankelApprox {
             reduced,
             hankel_error: 0.0,
@@ -160,7 +184,7 @@ pub fn hankelmr_with(sys: &StateSpace, order: Order, alpha: f64) -> Result<Hanke
     }
     let s = sig[r];
     let (bound, k) = hna_bound(sig, r);
-    let gh = dilation_stable_part(&bal, sig, r, k)?;
+    let gh = back(dilation_stable_part(&bal, sig, r, k)?)?;
     let sum_distinct_tail = distinct_tail(sig, r);
     let reduced = finish(&gs, gh, gu, sigma, n_unstable, r, bound)?;
     Ok(HankelApprox {

@@ -1,5 +1,6 @@
-//! Hankel singular values of a continuous-time model (of its stable part when it has
-//! unstable poles).
+//! Hankel singular values of a continuous- or discrete-time model (of its stable part when
+//! it has unstable poles). Discrete time uses the discrete Gramians (`dlyapchol`); the same
+//! square-root formula then applies unchanged.
 //!
 //! # References
 //! - M. S. Tombs, I. Postlethwaite, "Truncated balanced realization of a stable non-minimal
@@ -13,7 +14,7 @@ use nalgebra::{DMatrix, SVD};
 use num_complex::Complex64;
 use robctl_lti::{GramKind, StateSpace, gram_chol};
 
-use crate::decompose::{check_continuous, is_stable_strict, stabsep};
+use crate::decompose::{check_alpha, default_alpha, is_stable_strict, stabsep};
 use crate::error::{Error, Result};
 
 /// Hankel singular values and what was split off to compute them.
@@ -21,12 +22,13 @@ use crate::error::{Error, Result};
 pub struct Hsvd {
     /// The Hankel singular values of the stable part `Gs`, descending (`nx(Gs)` values).
     pub hsv: Vec<f64>,
-    /// Number of poles not in the stable region (`Re λ ≥ alpha`, or near it): the order of
-    /// the unstable part `Gu`, which has no Hankel singular values.
+    /// Number of poles not in the stable region (`Re λ ≥ alpha`, or `|λ| ≥ alpha` in
+    /// discrete time, or near it): the order of the unstable part `Gu`, which has no Hankel
+    /// singular values.
     pub n_unstable: usize,
-    /// Poles within `BOUNDARY_TOL·max(1,|λ|)` of the boundary `Re λ = alpha` (counted in
-    /// `n_unstable`): an axis pole cannot be told from a slightly stable one, so it is kept
-    /// out of the stable part and reported here.
+    /// Poles within `BOUNDARY_TOL·max(1,|λ|)` of the boundary `Re λ = alpha` (`|λ| = alpha`
+    /// in discrete time), counted in `n_unstable`: an axis pole cannot be told from a
+    /// slightly stable one, so it is kept out of the stable part and reported here.
     pub near_boundary: Vec<Complex64>,
     /// The stability boundary used.
     pub alpha: f64,
@@ -100,7 +102,8 @@ impl SqrtFactors {
     }
 }
 
-/// Hankel singular values with the stability boundary `alpha = 0` ([`hsvd_with`]).
+/// Hankel singular values with the default stability boundary ([`hsvd_with`]): the imaginary
+/// axis (`alpha = 0`) in continuous time, the unit circle (`alpha = 1`) in discrete time.
 ///
 /// # Errors
 /// As [`hsvd_with`].
@@ -121,7 +124,7 @@ impl SqrtFactors {
 #[doc(alias = "AB13AD")]
 #[doc(alias = "hankel_singular_values")]
 pub fn hsvd(sys: &StateSpace) -> Result<Hsvd> {
-    hsvd_with(sys, 0.0)
+    hsvd_with(sys, default_alpha(sys))
 }
 
 /// Hankel singular values of the `alpha`-stable part of `sys` (SLICOT `AB13AD` with
@@ -133,8 +136,12 @@ pub fn hsvd(sys: &StateSpace) -> Result<Hsvd> {
 /// `Re λ ≥ alpha` (or within `BOUNDARY_TOL` of it), the model is first split by
 /// [`stabsep`] and the values are those of the stable part.
 ///
+/// Discrete time: the boundary is the circle `|λ| = alpha` (`0 < alpha ≤ 1`) and the
+/// Gramians are the discrete ones, `APAᵀ − P + BBᵀ = 0`, `AᵀQA − Q + CᵀC = 0` (`dlyapchol`).
+///
 /// # Errors
-/// [`Error::Argument`] for a discrete-time model or `alpha > 0` / non-finite;
+/// [`Error::Argument`] for `alpha` outside its range (finite `≤ 0` in continuous time,
+/// `(0, 1]` in discrete time);
 /// [`Error::Lti`] / [`Error::Numerical`] from the decomposition or the factors.
 ///
 /// # Example
@@ -152,8 +159,7 @@ pub fn hsvd(sys: &StateSpace) -> Result<Hsvd> {
 /// # References
 /// Tombs & Postlethwaite (1987); SLICOT `AB09MD` (`ALPHA`).
 pub fn hsvd_with(sys: &StateSpace, alpha: f64) -> Result<Hsvd> {
-    check_continuous(sys, "sys (hsvd)")?;
-    check_alpha(alpha, "alpha (hsvd)")?;
+    check_alpha(alpha, sys.time(), "alpha (hsvd)")?;
     let split = stable_part(sys, alpha)?;
     let f = SqrtFactors::new(&split.gs)?;
     Ok(Hsvd {
@@ -162,19 +168,6 @@ pub fn hsvd_with(sys: &StateSpace, alpha: f64) -> Result<Hsvd> {
         near_boundary: split.near,
         alpha,
     })
-}
-
-pub(crate) fn check_alpha(alpha: f64, what: &str) -> Result<()> {
-    if !alpha.is_finite() || alpha > 0.0 {
-        return Err(Error::Argument {
-            what: what.into(),
-            why: format!(
-                "the stability boundary of a continuous-time model must be finite and ≤ 0 \
-                 (SLICOT AB09MD), got {alpha}"
-            ),
-        });
-    }
-    Ok(())
 }
 
 /// The split of a model for reduction: `Gs`, `Gu` (None when every pole is stable) and the
@@ -194,7 +187,8 @@ impl Split {
 /// `Gs = sys` itself when every pole is stable, else [`stabsep`].
 pub(crate) fn stable_part(sys: &StateSpace, alpha: f64) -> Result<Split> {
     let poles = sys.poles()?;
-    if poles.iter().all(|&l| is_stable_strict(l, alpha)) {
+    let time = sys.time();
+    if poles.iter().all(|&l| is_stable_strict(l, alpha, time)) {
         return Ok(Split {
             gs: sys.clone(),
             gu: None,
@@ -234,5 +228,26 @@ mod tests {
         let g =
             StateSpace::new(dmatrix![-1.0], dmatrix![1.0], dmatrix![1.0], dmatrix![0.0]).unwrap();
         assert!(matches!(hsvd_with(&g, 0.5), Err(Error::Argument { .. })));
+    }
+
+    #[test]
+    fn discrete_first_order() {
+        // G(z) = 1/(z − a): P = 1/(1 − a²) = Q, so σ = 1/(1 − a²).
+        let a = 0.6;
+        let g = StateSpace::new_discrete(
+            dmatrix![a],
+            dmatrix![1.0],
+            dmatrix![1.0],
+            dmatrix![0.0],
+            0.5,
+        )
+        .unwrap();
+        let h = hsvd(&g).unwrap();
+        assert!((h.hsv[0] - 1.0 / (1.0 - a * a)).abs() < 1e-15);
+        assert_eq!((h.n_unstable, h.alpha), (0, 1.0));
+        assert!(matches!(hsvd_with(&g, 0.0), Err(Error::Argument { .. })));
+        // Radius 0.5: the pole 0.6 is then outside the stable disc.
+        let h = hsvd_with(&g, 0.5).unwrap();
+        assert!(h.hsv.is_empty() && h.n_unstable == 1);
     }
 }

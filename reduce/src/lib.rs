@@ -1,4 +1,4 @@
-//! Model reduction for continuous-time LTI models: Hankel singular values, stable/antistable
+//! Model reduction for continuous- and discrete-time LTI models: Hankel singular values, stable/antistable
 //! decomposition, balanced truncation (square-root and balancing-free square-root),
 //! singular perturbation approximation and optimal Hankel-norm approximation.
 //!
@@ -9,6 +9,7 @@
 #![deny(missing_docs)]
 
 mod balred;
+mod bilinear;
 mod decompose;
 mod error;
 mod hankel;
