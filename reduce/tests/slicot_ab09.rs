@@ -1,13 +1,15 @@
-//! SLICOT example programs AB09AD (BT), AB09BD (SPA), AB09CD (Hankel-norm) and AB09MD
-//! (BT of an unstable system with `ALPHA`): data from `shared/benchmarks/slicot-examples`,
-//! compared to the printed results (4 decimals) — the order, the HSVs, and the reduced
-//! model's frequency response (state coordinates are not unique, so not the matrices).
+//! SLICOT example programs AB09AD (BT), AB09BD (SPA), AB09CD (Hankel-norm), AB09MD (BT of an
+//! unstable system with `ALPHA`) and AB09ND (SPA of an unstable system with `ALPHA`): data
+//! from `shared/benchmarks/slicot-examples`, compared to the printed results (4 decimals) —
+//! the order, the HSVs, `Dr`, the reduced model's frequency response, and the printed
+//! matrices themselves after the one state transformation that maps ours onto them (state
+//! coordinates are not unique, so the matrices can only be compared up to it).
 
 #![allow(clippy::unwrap_used)] // Test helpers: a malformed reference file should fail loudly.
 
 use std::path::PathBuf;
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use robctl_lti::{Complex64, StateSpace};
 use robctl_reduce::{Method, Order, balred_with, hankelmr, hsvd_with};
 
@@ -136,7 +138,7 @@ fn ab09ad_balanced_truncation() {
 
 #[test]
 fn ab09bd_singular_perturbation() {
-    let (g, head) = model("AB09BD", 7, false);
+    let (g, head) = model("AB09BD", 7, true);
     let tol: f64 = head[1].parse().unwrap();
     let h = hsvd_with(&g, 0.0).unwrap();
     check_hsv("AB09BD", &h.hsv);
@@ -157,10 +159,13 @@ fn ab09md_unstable_with_alpha() {
     check_hsv("AB09MD", &h.hsv);
     let r = h.n_unstable + h.hsv.iter().filter(|&&s| s > tol).count();
     assert_eq!(r, printed_order("AB09MD"));
-    let red = balred_with(&g, Order::Fixed(r), Method::SqrtBalanced, alpha).unwrap();
-    let dev = fr_dev(&red.sys, &printed_sys("AB09MD", g.ny(), g.nu()));
-    eprintln!("AB09MD: response deviation from printed Gr {dev:.2e}");
-    assert!(dev <= FR_TOL, "{dev:.3e}");
+    // The example runs JOB = 'N' (balancing-free); both variants give the same Gr.
+    for method in [Method::SqrtBalanced, Method::BalancingFree] {
+        let red = balred_with(&g, Order::Fixed(r), method, alpha).unwrap();
+        let dev = fr_dev(&red.sys, &printed_sys("AB09MD", g.ny(), g.nu()));
+        eprintln!("AB09MD {method:?}: response deviation from printed Gr {dev:.2e}");
+        assert!(dev <= FR_TOL, "{dev:.3e}");
+    }
 }
 
 #[test]
@@ -196,5 +201,136 @@ fn ab09cd_hankel_norm() {
          response deviation from printed Gh {dev:.2e}",
         h.hsv[r]
     );
+    assert!(dev <= FR_TOL, "{dev:.3e}");
+}
+
+/// The similarity `T` (`x_printed = T x_ours`) that best maps ours onto the printed model in
+/// least squares: `T A_o ≈ A_p T`, `T B_o ≈ B_p`, `C_o ≈ C_p T` (linear in `vec T`). For two
+/// minimal realizations of one transfer function the exact `T` is unique, so a small misfit
+/// after it is evidence that the printed matrices are ours to their printed digits.
+fn similarity_fit(ours: &StateSpace, printed: &StateSpace) -> DMatrix<f64> {
+    let (ao, bo, co, _) = ours.matrices();
+    let (ap, bp, cp, _) = printed.matrices();
+    let (n, m, p) = (ours.nx(), ours.nu(), ours.ny());
+    let i = DMatrix::<f64>::identity(n, n);
+    let rows = n * n + n * m + p * n;
+    let mut k = DMatrix::<f64>::zeros(rows, n * n);
+    let mut rhs = DVector::<f64>::zeros(rows);
+    // vec(T A_o − A_p T) = (A_oᵀ ⊗ I − I ⊗ A_p) vec T.
+    k.view_mut((0, 0), (n * n, n * n))
+        .copy_from(&(ao.transpose().kronecker(&i) - i.kronecker(ap)));
+    // vec(T B_o) = (B_oᵀ ⊗ I) vec T = vec B_p.
+    k.view_mut((n * n, 0), (n * m, n * n))
+        .copy_from(&bo.transpose().kronecker(&i));
+    rhs.rows_mut(n * n, n * m)
+        .copy_from(&DVector::from_column_slice(bp.as_slice()));
+    // vec(C_p T) = (I ⊗ C_p) vec T = vec C_o.
+    k.view_mut((n * n + n * m, 0), (p * n, n * n))
+        .copy_from(&i.kronecker(cp));
+    rhs.rows_mut(n * n + n * m, p * n)
+        .copy_from(&DVector::from_column_slice(co.as_slice()));
+    let t = k.svd(true, true).solve(&rhs, 1e-12).unwrap();
+    DMatrix::from_column_slice(n, n, t.as_slice())
+}
+
+/// Largest entry deviation of `T·ours·T⁻¹` from the printed matrices (A, B, C).
+fn printed_matrix_dev(ours: &StateSpace, printed: &StateSpace) -> f64 {
+    let t = similarity_fit(ours, printed);
+    let tinv = t.clone().try_inverse().unwrap();
+    let (ao, bo, co, _) = ours.matrices();
+    let (ap, bp, cp, _) = printed.matrices();
+    let da = &t * ao * &tinv - ap;
+    let db = &t * bo - bp;
+    let dc = co * &tinv - cp;
+    da.amax().max(db.amax()).max(dc.amax())
+}
+
+/// Printed to 4 decimals: an entry is known to ±5e-5. The fitted `T` is itself determined
+/// from rounded data, which adds a rounding of the same size to the transformed entries, so
+/// the test allows one unit of the last printed digit, 1e-4.
+const PRINTED_TOL: f64 = 1e-4;
+
+fn check_printed(rtn: &str, ours: &StateSpace, what: &str) {
+    let printed = printed_sys(rtn, ours.ny(), ours.nu());
+    let dev = printed_matrix_dev(ours, &printed);
+    let dd = (ours.d() - printed.d()).amax();
+    eprintln!(
+        "{rtn} {what}: printed (Ar, Br, Cr) reproduced to {dev:.2e} after the fitted \
+               similarity; Dr to {dd:.2e}"
+    );
+    assert!(
+        dev <= PRINTED_TOL,
+        "{rtn} {what}: matrices off by {dev:.3e}"
+    );
+    // Dr does not depend on the coordinates: half a unit of the last digit (+ rounding).
+    assert!(dd <= 5.0e-5 + 1e-12, "{rtn} {what}: Dr off by {dd:.3e}");
+}
+
+#[test]
+fn printed_matrices_up_to_similarity() {
+    let (g, head) = model("AB09AD", 6, false);
+    let tol: f64 = head[1].parse().unwrap();
+    let r = hsvd_with(&g, 0.0)
+        .unwrap()
+        .hsv
+        .iter()
+        .filter(|&&s| s > tol)
+        .count();
+    for method in [Method::SqrtBalanced, Method::BalancingFree] {
+        let red = balred_with(&g, Order::Fixed(r), method, 0.0).unwrap();
+        check_printed("AB09AD", &red.sys, &format!("{method:?}"));
+    }
+    let (g, head) = model("AB09BD", 7, true);
+    let tol: f64 = head[1].parse().unwrap();
+    let r = hsvd_with(&g, 0.0)
+        .unwrap()
+        .hsv
+        .iter()
+        .filter(|&&s| s > tol)
+        .count();
+    let red = balred_with(&g, Order::Fixed(r), Method::SingularPerturbation, 0.0).unwrap();
+    check_printed("AB09BD", &red.sys, "SPA");
+    for (rtn, nscal, has_d, method) in [
+        ("AB09MD", 7, false, Method::SqrtBalanced),
+        ("AB09MD", 7, false, Method::BalancingFree),
+        ("AB09ND", 8, true, Method::SingularPerturbation),
+    ] {
+        let (g, head) = model(rtn, nscal, has_d);
+        let alpha: f64 = head[1].parse().unwrap();
+        let tol: f64 = head[2].parse().unwrap();
+        let h = hsvd_with(&g, alpha).unwrap();
+        let r = h.n_unstable + h.hsv.iter().filter(|&&s| s > tol).count();
+        let red = balred_with(&g, Order::Fixed(r), method, alpha).unwrap();
+        check_printed(rtn, &red.sys, &format!("{method:?}"));
+    }
+    let (g, head) = model("AB09CD", 6, true);
+    let tol: f64 = head[1].parse().unwrap();
+    let r = hsvd_with(&g, 0.0)
+        .unwrap()
+        .hsv
+        .iter()
+        .filter(|&&s| s > tol)
+        .count();
+    let h = hankelmr(&g, Order::Fixed(r)).unwrap();
+    check_printed("AB09CD", &h.reduced.sys, "Hankel");
+}
+
+#[test]
+fn ab09nd_spa_unstable_with_alpha() {
+    let (g, head) = model("AB09ND", 8, true);
+    let alpha: f64 = head[1].parse().unwrap();
+    let tol: f64 = head[2].parse().unwrap();
+    let h = hsvd_with(&g, alpha).unwrap();
+    check_hsv("AB09ND", &h.hsv);
+    let r = h.n_unstable + h.hsv.iter().filter(|&&s| s > tol).count();
+    assert_eq!(r, printed_order("AB09ND"));
+    let red = balred_with(&g, Order::Fixed(r), Method::SingularPerturbation, alpha).unwrap();
+    assert_eq!(red.n_unstable, h.n_unstable);
+    // SPA keeps the DC gain of the stable part, and the unstable part is kept: Gr(0) = G(0).
+    let z = Complex64::new(0.0, 0.0);
+    let (g0, r0) = (g.evalfr(z).unwrap(), red.sys.evalfr(z).unwrap());
+    assert!((&g0 - &r0).norm() <= 1e-12 * g0.norm());
+    let dev = fr_dev(&red.sys, &printed_sys("AB09ND", g.ny(), g.nu()));
+    eprintln!("AB09ND: response deviation from printed Gr {dev:.2e}");
     assert!(dev <= FR_TOL, "{dev:.3e}");
 }
