@@ -10,12 +10,17 @@
 
 mod balred;
 mod bilinear;
+mod controller;
 mod decompose;
 mod error;
 mod hankel;
 mod hsvd;
 
 pub use balred::{Method, Order, Reduced, balred, balred_with};
+pub use controller::{
+    ControllerMethod, ControllerReduction, ControllerReductionOptions, OrderCheck,
+    reduce_controller, reduce_controller_lft,
+};
 pub use decompose::{BOUNDARY_TOL, StableDecomposition, stabsep};
 pub use error::{Error, Result};
 pub use hankel::{HankelApprox, MULTIPLICITY_TOL, hankelmr, hankelmr_with};
