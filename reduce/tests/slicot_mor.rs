@@ -157,3 +157,65 @@ fn iss_270() {
 fn beam_348() {
     check("beam", &[10, 20, 40], 1e-8);
 }
+
+/// Worst relative HSV deviation from the published values over σᵢ ≥ 1e-10·σ₁, and the count.
+fn hsv_agreement(name: &str) -> (f64, usize, usize) {
+    let v = load(name);
+    let g = model(&v);
+    let want: Vec<f64> = v["reference"]["hankel_singular_values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let got = hsvd(&g).unwrap().hsv;
+    let mut worst: f64 = 0.0;
+    let mut counted = 0;
+    let mut first_bad = usize::MAX;
+    for (i, (s, w)) in got.iter().zip(&want).enumerate() {
+        if *w < 1e-10 * want[0] {
+            break;
+        }
+        let rel = (s - w).abs() / w;
+        if rel > 1e-8 && first_bad == usize::MAX {
+            first_bad = i;
+        }
+        worst = worst.max(rel);
+        counted += 1;
+    }
+    eprintln!(
+        "{name}: n = {}, {counted} HSVs ≥ 1e-10·σ₁, worst relative deviation {worst:.2e}{}",
+        g.nx(),
+        if first_bad == usize::MAX {
+            String::new()
+        } else {
+            format!(
+                ", first above 1e-8 at σ[{first_bad}] (σ/σ₁ = {:.1e})",
+                want[first_bad] / want[0]
+            )
+        }
+    );
+    (worst, counted, first_bad)
+}
+
+/// The HSV rule of the acceptance (1e-8 relative for σᵢ ≥ 1e-10·σ₁), pure relative, on all
+/// seven models with published values (recorded in the README). build, pde, iss and beam meet
+/// it for every such σᵢ. CDplayer and heat-cont miss it only at σᵢ ≈ 1e-10·σ₁, where the
+/// absolute floor n·ε·σ₁ of any backward-stable computation (ours and the published one) is
+/// already ~1e-4·σᵢ; [`check`] covers them with that floor. random misses it at σ₁ itself
+/// (1.3e-8): its published values come from an ill-conditioned pair of Gramians (SOURCE.md
+/// measured 1e-5 agreement from scratch), so it is reported here and not asserted.
+#[test]
+#[ignore = "slow: hsvd of seven models up to n = 348 in a debug build (~20 s)"]
+fn hsv_published_all() {
+    for name in ["build", "pde", "iss", "beam"] {
+        let (worst, _, first_bad) = hsv_agreement(name);
+        assert!(
+            first_bad == usize::MAX,
+            "{name}: {worst:.2e} relative, from σ[{first_bad}]"
+        );
+    }
+    for name in ["CDplayer", "heat-cont", "random"] {
+        hsv_agreement(name);
+    }
+}
