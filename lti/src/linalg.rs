@@ -191,3 +191,28 @@ pub(crate) fn gen_eigvals(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Vec<(Com
     }
     Ok(out)
 }
+
+// ---------------------------------------------------------------------------------------------
+// Public SVD facade (added for `robctl-reduce`: nalgebra's SVD loses accuracy on some inputs).
+// ---------------------------------------------------------------------------------------------
+
+/// Full SVD `A = U diag(s) Vᵀ` of a real matrix: `U` (r×r) and `V` (c×c) orthogonal, `s`
+/// non-increasing (faer's bidiagonal SVD, the job of LAPACK `dgesvd`).
+///
+/// # Errors
+/// [`Error::NoConvergence`] when the bidiagonal QR iteration fails.
+///
+/// # Example
+/// ```
+/// use nalgebra::{dmatrix, DMatrix};
+/// let a = dmatrix![3.0, 1.0; 1.0, 3.0; 0.0, 1.0];
+/// let (u, s, v) = robctl_lti::linalg::svd(&a)?;
+/// let mut sig = DMatrix::zeros(3, 2);
+/// sig[(0, 0)] = s[0];
+/// sig[(1, 1)] = s[1];
+/// assert!((&u * sig * v.transpose() - &a).norm() < 1e-14 && s[0] >= s[1]);
+/// # Ok::<(), robctl_lti::Error>(())
+/// ```
+pub fn svd(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>, DMatrix<f64>)> {
+    svd_full(a)
+}

@@ -62,5 +62,36 @@ fn bench(cr: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// The pieces of `hsvd` on the CD player, to see where the time goes.
+fn parts(cr: &mut Criterion) {
+    let mut group = cr.benchmark_group("hsvd_parts");
+    group.sample_size(10);
+    let g = model("CDplayer");
+    let n = g.nx();
+    group.bench_with_input(BenchmarkId::new("poles", n), &g, |b, g| {
+        b.iter(|| g.poles().unwrap())
+    });
+    group.bench_with_input(BenchmarkId::new("real_schur", n), &g, |b, g| {
+        b.iter(|| robctl_lti::RealSchur::new(g.a()).unwrap())
+    });
+    let t = robctl_lti::RealSchur::new(g.a()).unwrap().t;
+    group.bench_with_input(BenchmarkId::new("real_schur_of_t", n), &t, |b, t| {
+        b.iter(|| robctl_lti::RealSchur::new(t).unwrap())
+    });
+    let tf = DMatrix::from_fn(n, n, |i, j| t[(n - 1 - j, n - 1 - i)]);
+    group.bench_with_input(BenchmarkId::new("real_schur_of_jttj", n), &tf, |b, t| {
+        b.iter(|| robctl_lti::RealSchur::new(t).unwrap())
+    });
+    group.bench_with_input(BenchmarkId::new("gram_chol_c", n), &g, |b, g| {
+        b.iter(|| robctl_lti::gram_chol(g, robctl_lti::GramKind::Controllability).unwrap())
+    });
+    group.bench_with_input(BenchmarkId::new("hinfnorm_err_r20", n), &g, |b, g| {
+        let red = balred(g, Order::Fixed(20), Method::SqrtBalanced).unwrap();
+        let e = (g - &red.sys).unwrap();
+        b.iter(|| robctl_lti::hinfnorm(&e).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, parts);
 criterion_main!(benches);

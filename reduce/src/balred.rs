@@ -275,7 +275,7 @@ pub fn balred_with(sys: &StateSpace, order: Order, method: Method, alpha: f64) -
     let split = stable_part(sys, alpha)?;
     let n_unstable = split.n_unstable();
     let (gs, gu) = (split.gs, split.gu);
-    let f = SqrtFactors::new(&gs)?;
+    let f = SqrtFactors::with_schur(&gs, split.schur)?;
     let nmin = f.minimal_order();
     let sigma = f.sigma.clone();
     let r = stable_order(order, nmin, n_unstable, |r| bt_bound(&sigma, r), "balred")?;

@@ -139,7 +139,7 @@ pub fn hankelmr_with(sys: &StateSpace, order: Order, alpha: f64) -> Result<Hanke
     check_alpha(alpha, sys.time(), "alpha (hankelmr)")?;
     let split = stable_part(sys, alpha)?;
     let n_unstable = split.n_unstable();
-    let (gs, gu) = (split.gs, split.gu);
+    let (gs, gu, schur) = (split.gs, split.gu, split.schur);
     let time = gs.time();
     // The approximation is computed in continuous time (Glover's Theorem 6.3 is stated
     // there); `back` returns a continuous result to the model's time base.
@@ -155,7 +155,8 @@ pub fn hankelmr_with(sys: &StateSpace, order: Order, alpha: f64) -> Result<Hanke
             Ok(g)
         }
     };
-    let f = SqrtFactors::new(&gc)?;
+    // The Schur form of Gs is reused in continuous time; the bilinear image needs its own.
+    let f = SqrtFactors::with_schur(&gc, if time.is_discrete() { None } else { schur })?;
     let nmin = f.minimal_order();
     let sigma = f.sigma.clone();
     let sig = &sigma[..nmin];

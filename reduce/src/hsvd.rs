@@ -10,9 +10,9 @@
 //! - SLICOT `AB13AD` / `AB09MD` (the `alpha` boundary and the stable part of an unstable
 //!   system).
 
-use nalgebra::{DMatrix, SVD};
+use nalgebra::DMatrix;
 use num_complex::Complex64;
-use robctl_lti::{GramKind, StateSpace, gram_chol};
+use robctl_lti::{RealSchur, StateSpace, dlyapchol, lyapchol};
 
 use crate::decompose::{check_alpha, default_alpha, is_stable_strict, stabsep};
 use crate::error::{Error, Result};
@@ -45,8 +45,19 @@ pub(crate) struct SqrtFactors {
 }
 
 impl SqrtFactors {
-    /// Hammarling factors and one SVD (Tombs & Postlethwaite 1987, eq. (9)–(10)).
-    pub fn new(gs: &StateSpace) -> Result<Self> {
+    /// Hammarling factors and one SVD (Tombs & Postlethwaite 1987, eq. (9)–(10)), given (or
+    /// computing) one real Schur form `A = Q T Qᵀ`.
+    ///
+    /// Both Gramians are solved on `T` (as SLICOT `AB13AD` does with one `dgees`): the
+    /// controllability one as `T X + X Tᵀ + (QᵀB)(QᵀB)ᵀ = 0`, the observability one as
+    /// `Tᵀ Y + Y T + (CQ)ᵀ(CQ) = 0` in the flipped coordinates `Y = J Y' J` (`J` the reversal
+    /// permutation), where `J Tᵀ J` is again upper quasi-triangular, so the Schur step inside
+    /// `lyapchol` has nothing left to do. With `X = R₁ᵀR₁`, `Y' = R₂ᵀR₂`: `S = Q R₁ᵀ`,
+    /// `L = Q J R₂ᵀ` and `Lᵀ S = R₂ J R₁ᵀ` (Q cancels).
+    pub fn with_schur(
+        gs: &StateSpace,
+        schur: Option<(DMatrix<f64>, DMatrix<f64>)>,
+    ) -> Result<Self> {
         let n = gs.nx();
         if n == 0 {
             return Ok(SqrtFactors {
@@ -57,34 +68,61 @@ impl SqrtFactors {
                 v: DMatrix::zeros(0, 0),
             });
         }
-        let rc = gram_chol(gs, GramKind::Controllability)?.r;
-        let ro = gram_chol(gs, GramKind::Observability)?.r;
-        let prod = &ro * rc.transpose();
-        let svd =
-            SVD::try_new(prod, true, true, f64::EPSILON, 0).ok_or_else(|| Error::Numerical {
-                what: "SVD of R_o·R_cᵀ (hsvd)".into(),
-                why: "the SVD iteration did not converge".into(),
-            })?;
-        let (u, vt) = match (svd.u, svd.v_t) {
-            (Some(u), Some(vt)) => (u, vt),
-            _ => {
-                return Err(Error::Numerical {
-                    what: "SVD of R_o·R_cᵀ (hsvd)".into(),
-                    why: "singular vectors were not returned".into(),
-                });
+        let (q, t) = match schur {
+            Some(qt) => qt,
+            None => {
+                let sch = RealSchur::new(gs.a())?;
+                (sch.q, sch.t)
             }
         };
+        let (_, b, c, _) = gs.matrices();
+        let qb = q.transpose() * b;
+        let cq = c * &q;
+        // (J Tᵀ J)ᵢⱼ = T_{n−1−j, n−1−i}; J (CQ)ᵀ has row i = column n−1−i of CQ.
+        let tf = DMatrix::from_fn(n, n, |i, j| t[(n - 1 - j, n - 1 - i)]);
+        let cf = DMatrix::from_fn(n, c.nrows(), |i, k| cq[(k, n - 1 - i)]);
+        let (r1, r2) = if gs.time().is_discrete() {
+            (dlyapchol(&t, &qb)?.r, dlyapchol(&tf, &cf)?.r)
+        } else {
+            (lyapchol(&t, &qb)?.r, lyapchol(&tf, &cf)?.r)
+        };
+        // R₂J: column j of R₂J is column n−1−j of R₂.
+        let r2j = DMatrix::from_fn(n, n, |i, j| r2[(i, n - 1 - j)]);
+        let prod = &r2j * r1.transpose();
+        // faer's SVD through the lti facade: nalgebra's implicit-shift SVD was seen to stop
+        // on a non-negligible off-diagonal entry (a 7-state discrete model: σ₂ off by 8e-3
+        // with ε as threshold, reconstruction error 8e-12·‖·‖ with 5ε). The factorization is
+        // checked a posteriori.
+        let (u, sv, v0) = robctl_lti::linalg::svd(&prod)?;
+        // ‖LᵀS − UΣVᵀ‖_F ≤ c·n·ε·‖LᵀS‖_F for a backward-stable SVD; c = 100 leaves room for
+        // the constant of the bidiagonalization.
+        let mut us = u.clone();
+        for (k, sk) in sv.iter().enumerate() {
+            us.column_mut(k).scale_mut(*sk);
+        }
+        let recon = (&us * v0.transpose() - &prod).norm();
+        let scale = prod.norm();
+        if recon > 100.0 * n as f64 * f64::EPSILON * scale {
+            return Err(Error::Numerical {
+                what: "SVD of R_o·R_cᵀ (hsvd)".into(),
+                why: format!(
+                    "the factorization does not reproduce its matrix: ‖LᵀS − UΣVᵀ‖/‖LᵀS‖ = \
+                     {:.3e}",
+                    recon / scale
+                ),
+            });
+        }
+        let vt = v0.transpose();
         // Sort descending explicitly (the order of the SVD's output is not part of its
         // contract).
         let mut idx: Vec<usize> = (0..n).collect();
-        let sv = &svd.singular_values;
         idx.sort_by(|&i, &j| sv[j].total_cmp(&sv[i]));
         let sigma: Vec<f64> = idx.iter().map(|&i| sv[i]).collect();
         let u = DMatrix::from_fn(n, n, |r, k| u[(r, idx[k])]);
         let v = DMatrix::from_fn(n, n, |r, k| vt[(idx[k], r)]);
         Ok(SqrtFactors {
-            s: rc.transpose(),
-            l: ro.transpose(),
+            s: &q * r1.transpose(),
+            l: &q * r2j.transpose(),
             u,
             sigma,
             v,
@@ -160,22 +198,24 @@ pub fn hsvd(sys: &StateSpace) -> Result<Hsvd> {
 /// Tombs & Postlethwaite (1987); SLICOT `AB09MD` (`ALPHA`).
 pub fn hsvd_with(sys: &StateSpace, alpha: f64) -> Result<Hsvd> {
     check_alpha(alpha, sys.time(), "alpha (hsvd)")?;
-    let split = stable_part(sys, alpha)?;
-    let f = SqrtFactors::new(&split.gs)?;
+    let mut split = stable_part(sys, alpha)?;
+    let n_unstable = split.n_unstable();
+    let f = SqrtFactors::with_schur(&split.gs, split.schur.take())?;
     Ok(Hsvd {
         hsv: f.sigma,
-        n_unstable: split.n_unstable(),
+        n_unstable,
         near_boundary: split.near,
         alpha,
     })
 }
 
-/// The split of a model for reduction: `Gs`, `Gu` (None when every pole is stable) and the
-/// near-boundary poles.
+/// The split of a model for reduction: `Gs`, `Gu` (None when every pole is stable), the
+/// near-boundary poles, and a real Schur form `(Q, T)` of `Gs`'s `A` for [`SqrtFactors`].
 pub(crate) struct Split {
     pub gs: StateSpace,
     pub gu: Option<StateSpace>,
     pub near: Vec<Complex64>,
+    pub schur: Option<(DMatrix<f64>, DMatrix<f64>)>,
 }
 
 impl Split {
@@ -184,19 +224,37 @@ impl Split {
     }
 }
 
-/// `Gs = sys` itself when every pole is stable, else [`stabsep`].
+/// `Gs = sys` itself when every pole is stable, else [`stabsep`]. One real Schur form of `A`
+/// decides, and is handed on; after a split, `Gs`'s `A` is the leading block `T₁₁` of the
+/// reordered Schur form, already quasi-triangular (`Q = I`).
 pub(crate) fn stable_part(sys: &StateSpace, alpha: f64) -> Result<Split> {
-    let poles = sys.poles()?;
-    let time = sys.time();
-    if poles.iter().all(|&l| is_stable_strict(l, alpha, time)) {
+    let n = sys.nx();
+    if n == 0 {
         return Ok(Split {
             gs: sys.clone(),
             gu: None,
             near: Vec::new(),
+            schur: None,
+        });
+    }
+    let schur = RealSchur::new(sys.a())?;
+    let time = sys.time();
+    if schur
+        .eigenvalues()
+        .iter()
+        .all(|&l| is_stable_strict(l, alpha, time))
+    {
+        return Ok(Split {
+            gs: sys.clone(),
+            gu: None,
+            near: Vec::new(),
+            schur: Some((schur.q, schur.t)),
         });
     }
     let dec = stabsep(sys, alpha)?;
+    let ns = dec.stable.nx();
     Ok(Split {
+        schur: Some((DMatrix::identity(ns, ns), dec.stable.a().clone())),
         gs: dec.stable,
         gu: Some(dec.unstable),
         near: dec.near_boundary,

@@ -1,10 +1,13 @@
-//! Model reduction for continuous- and discrete-time LTI models: Hankel singular values, stable/antistable
-//! decomposition, balanced truncation (square-root and balancing-free square-root),
-//! singular perturbation approximation and optimal Hankel-norm approximation.
+//! Model reduction for continuous- and discrete-time LTI models: Hankel singular values,
+//! stable/antistable decomposition, balanced truncation (square-root and balancing-free
+//! square-root), singular perturbation approximation and optimal Hankel-norm approximation.
 //!
 //! Every reduction returns the a priori error bound and the achieved `‖G − Gr‖∞` computed by
 //! `robctl_lti::hinfnorm`. Unstable models are reduced by reducing their stable part and
-//! keeping the unstable part (Hsu & Hou 1991).
+//! keeping the unstable part (Hsu & Hou 1991). Discrete-time models use the discrete
+//! Gramians; Hankel-norm approximation goes through the bilinear map, which preserves the
+//! Hankel singular values and the L∞ error. [`reduce_controller`] reduces a controller while
+//! watching the closed loop (stability and `‖T(K) − T(Kr)‖∞` per candidate order).
 
 #![deny(missing_docs)]
 
