@@ -264,7 +264,9 @@ pub fn balred(sys: &StateSpace, order: Order, method: Method) -> Result<Reduced>
 ///     dmatrix![1.0; 1.0; 1.0], dmatrix![1.0, 1.0, 1.0], dmatrix![0.0])?;
 /// let red = balred_with(&g, Order::Fixed(2), Method::SingularPerturbation, 0.0)?;
 /// assert_eq!((red.sys.nx(), red.n_unstable), (2, 1));
-/// assert!(red.err_hinf <= red.bound);
+/// // One removed σ: the bound 2σ₂ is attained exactly, so the computed norm meets it only to
+/// // the relative accuracy of `hinfnorm`.
+/// assert!(red.err_hinf <= red.bound * (1.0 + 1e-9));
 /// # Ok::<(), robctl_reduce::Error>(())
 /// ```
 ///

@@ -10,6 +10,8 @@ use robctl_lti::{Complex64, StateSpace};
 use robctl_reduce::{Method, Order, balred, hankelmr, hsvd};
 use serde_json::Value;
 
+mod common;
+
 fn shared(rel: &str) -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared")).join(rel)
 }
@@ -102,16 +104,34 @@ fn run(what: &str, check: impl Fn(&Value) -> Result<String, String>) {
     );
 }
 
-/// `max σ_max(G(jω) − Gr(jω))` over 2001 points in `[wp/√10, wp·√10]`.
+/// A lower bound on `‖G − Gr‖∞` near `wp`: a grid of 201 points in `[wp/√10, wp·√10]`
+/// (steps of 1.2 % in ω) is swept in f64 only to LOCATE the peak, then `σ̄(G(jω) − Gr(jω))`
+/// is maximized by golden section between the neighbours of the best grid point with every
+/// value evaluated in double-double (`tests/common`), so the returned value is attained.
+/// Plain f64 is not enough for the value itself: with `‖G − Gr‖ ≪ ‖G‖` its error
+/// `ε·κ(jωI − A)·‖G‖` is 2e-5 – 2e-4 of `‖G − Gr‖` on `reduce_pub_013` (README), the size of
+/// the discrepancy it must judge; it is enough for the location. A grid that misses the
+/// highest peak can only LOWER the bound (the test then fails; it cannot pass wrongly).
+/// 40 steps shrink the two-step bracket by 0.618⁴⁰ ≈ 4e-9.
 fn sweep_max(g: &StateSpace, gr: &StateSpace, wp: f64) -> f64 {
-    (0..=2000)
-        .map(|k| {
-            let w = wp * 10f64.powf((f64::from(k) - 1000.0) / 2000.0);
-            let s = Complex64::new(0.0, w);
-            let e = g.evalfr(s).unwrap() - gr.evalfr(s).unwrap();
-            e.svd(false, false).singular_values[0]
-        })
-        .fold(0.0, f64::max)
+    let w = |k: i32| wp * 10f64.powf((f64::from(k) - 100.0) / 200.0);
+    let f64_err = |k: i32| {
+        let s = Complex64::new(0.0, w(k));
+        let e = g.evalfr(s).unwrap() - gr.evalfr(s).unwrap();
+        e.svd(false, false).singular_values[0]
+    };
+    let best = (0..=200)
+        .map(|k| (k, f64_err(k)))
+        .fold((0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a })
+        .0;
+    let at_best = common::sigma_err_dd(g, gr, w(best));
+    let (_, fm) = common::golden_max(
+        |x| common::sigma_err_dd(g, gr, x),
+        w((best - 1).max(0)),
+        w((best + 1).min(200)),
+        40,
+    );
+    at_best.max(fm)
 }
 
 #[test]
@@ -174,8 +194,8 @@ fn refs_balanced_truncation() {
                 let e_rel = (red.err_hinf - e_ref).abs() / e_ref;
                 let mut note = "";
                 if e_rel > rel_err {
-                    // A certified lower bound: σ_max(G(jω) − Gr(jω)) evaluated directly
-                    // (error ≈ ε·‖G(jω)‖, far below ‖G − Gr‖∞ here) on a fine grid around
+                    // A certified lower bound: σ_max(G(jω) − Gr(jω)) evaluated in
+                    // double-double (exact to far below ‖G − Gr‖∞) on a fine grid around
                     // the peer's peak. If it exceeds the reference by more than the
                     // tolerance, the reference underestimates the supremum.
                     let wp = bt["err_peak_freq"].as_f64().unwrap();
@@ -184,7 +204,7 @@ fn refs_balanced_truncation() {
                         note = " (reference below the sweep lower bound)";
                         eprintln!(
                             "{}: order {r} {method:?}: reference ‖G − Gr‖∞ = {e_ref:.10e} is \
-                             below max_ω σ(G − Gr) = {sweep:.10e} on a grid; ours {:.10e}",
+                             below an attained σ̄(G − Gr) = {sweep:.10e} (double-double); ours {:.10e}",
                             case["id"], red.err_hinf
                         );
                     }
