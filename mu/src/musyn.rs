@@ -303,6 +303,9 @@ pub fn musyn(
         let mut dopt = opts.dscale.clone();
         dopt.max_order =
             (dopt.max_order + extra_order).min(opts.max_dscale_order.max(dopt.max_order));
+        // A higher cap alone changes nothing when a low order already meets the tolerance:
+        // the tolerance is halved as well, so the refit is more accurate, not just allowed to be.
+        dopt.rel_tol /= f64::from(1u32 << extra_order.min(20));
         // A fitted scaling can make the K-step fail (a pole or zero of D̂ near the axis
         // breaks an assumption numerically); lower orders are then tried before giving up.
         let mut outcome = None;
