@@ -35,6 +35,14 @@ pub enum Error {
         /// What is wrong with it.
         why: String,
     },
+    /// A figure could not be drawn (plotters' error, or inconsistent data).
+    #[error("figure {figure}: {why}")]
+    Figure {
+        /// The figure's file name.
+        figure: String,
+        /// What went wrong.
+        why: String,
+    },
     /// An I/O error, with the path involved.
     #[error("{path}: {source}")]
     Io {

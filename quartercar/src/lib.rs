@@ -12,3 +12,6 @@ pub mod rig;
 // Work package `pipeline`: the stages of the paper's pipeline and the report.
 pub mod pipeline;
 pub mod report;
+
+// The SVG figures of a pipeline run (plotters).
+pub mod figures;

@@ -3,14 +3,17 @@
 //! `quartercar reproduce [--out DIR] [--seed-road N --seed-iv N --seed-noise N] [--quick]
 //! [--quiet]` (the default subcommand) runs the whole pipeline (identification, uncertainty,
 //! passive / open-loop validation, μ-synthesis, reduction, closed-loop validation on the rig)
-//! and writes `DIR/report.json` and `DIR/report.md`.
+//! and writes `DIR/report.json`, `DIR/report.md`, `DIR/report.html` and the SVG figures.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use robctl_quartercar::figures::write_figures;
 use robctl_quartercar::pipeline::{PipelineOptions, Seeds, run};
-use robctl_quartercar::report::{TARGETS_PATH, compare, load_targets, to_json, write_report};
+use robctl_quartercar::report::{
+    TARGETS_PATH, compare, load_targets, to_json, write_report_with_figures,
+};
 use robctl_quartercar::rig::{Rig, RigConfig};
 
 #[derive(Parser)]
@@ -27,7 +30,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the pipeline and write report.json / report.md (the default).
+    /// Run the pipeline and write report.json / report.md / report.html and the figures (the
+    /// default).
     Reproduce(ReproduceArgs),
 }
 
@@ -73,7 +77,9 @@ fn reproduce(a: &ReproduceArgs) -> Result<bool, String> {
     .map_err(|e| e.to_string())?;
     let doc = to_json(&res);
     let targets = load_targets(TARGETS_PATH).ok();
-    write_report(&a.out, &doc, targets.as_ref()).map_err(|e| e.to_string())?;
+    let figures = write_figures(&a.out, &res).map_err(|e| e.to_string())?;
+    write_report_with_figures(&a.out, &doc, targets.as_ref(), &figures)
+        .map_err(|e| e.to_string())?;
     let mut all_met = true;
     if !quiet {
         for (name, s) in &res.stage_seconds {

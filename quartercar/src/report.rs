@@ -1,6 +1,8 @@
 //! The pipeline's report: `report.json` (every figure under the key path of
 //! `../shared/quartercar/targets.json`, plus `seed` and `stage_seconds`) and a short
-//! `report.md` (each figure, its accepted band, met or missed). Both are written atomically:
+//! `report.md` (each figure, its accepted band, met or missed; links to the SVG figures of
+//! [`crate::figures`] when given) and the same as a self-contained `report.html`. All are
+//! written atomically:
 //! to a temporary file in the same folder, then renamed over the old one, so an existing report
 //! is never half-overwritten.
 //!
@@ -440,7 +442,8 @@ pub fn to_markdown(report: &Value, targets: Option<&Value>) -> String {
                     (Some(x), _) => (format!("{x:.4}"), "**MISSED**"),
                     (None, _) => ("–".into(), "missing"),
                 };
-                let w = what.get(k).copied().unwrap_or("");
+                // A `|` inside a cell (`|G/H1 − 1|`) is escaped, as GitHub markdown wants.
+                let w = what.get(k).copied().unwrap_or("").replace('|', "\\|");
                 s.push_str(&format!("| {id} | {w} | `{key}` | {v} | {band} | {r} |\n"));
             }
         }
@@ -480,7 +483,159 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
     })
 }
 
-/// Writes `report.json` and `report.md` into `dir` (created if missing), atomically.
+/// The "Figures" section of `report.md`: one image link per `(file, caption)`, relative to
+/// the report's folder (empty for no figures).
+///
+/// # Example
+/// ```
+/// let md = robctl_quartercar::report::figures_markdown(&[("f.svg".into(), "Fig. 1".into())]);
+/// assert!(md.contains("![Fig. 1](f.svg)"));
+/// ```
+pub fn figures_markdown(figures: &[(String, String)]) -> String {
+    if figures.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from("\n## Figures\n\n");
+    for (file, caption) in figures {
+        s.push_str(&format!("![{caption}]({file})\n\n"));
+    }
+    s
+}
+
+/// Escapes `&`, `<`, `>` and `"` for HTML text and attributes.
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Inline markdown of the report (escaped): `` `code` `` and `**bold**`.
+fn html_inline(s: &str) -> String {
+    html_escape(s)
+        .split('`')
+        .enumerate()
+        .map(|(k, part)| {
+            if k % 2 == 1 {
+                format!("<code>{part}</code>")
+            } else {
+                html_bold(part)
+            }
+        })
+        .collect()
+}
+
+/// `**bold**` → `<strong>bold</strong>`.
+fn html_bold(s: &str) -> String {
+    s.split("**")
+        .enumerate()
+        .map(|(m, p)| {
+            if m % 2 == 1 {
+                format!("<strong>{p}</strong>")
+            } else {
+                p.to_string()
+            }
+        })
+        .collect()
+}
+
+/// The cells of a markdown table row `| a | b |`; `\|` is a `|` inside a cell.
+fn table_cells(line: &str) -> Vec<String> {
+    let t = line.trim();
+    let t = t.strip_prefix('|').unwrap_or(t);
+    let t = t.strip_suffix('|').unwrap_or(t);
+    let (mut cells, mut cur) = (Vec::new(), String::new());
+    let mut chars = t.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' if chars.peek() == Some(&'|') => {
+                chars.next();
+                cur.push('|');
+            }
+            '|' => cells.push(std::mem::take(&mut cur)),
+            c => cur.push(c),
+        }
+    }
+    cells.push(cur);
+    cells.iter().map(|c| c.trim().to_string()).collect()
+}
+
+/// `report.html`: the subset of markdown that [`to_markdown`] and [`figures_markdown`] write
+/// (headings, paragraphs, tables, `![caption](file.svg)` images, inline code and bold)
+/// rendered as one self-contained HTML page; the figures are embedded with `<img>` by their
+/// relative file names, so the page works beside them.
+///
+/// # Example
+/// ```
+/// let md = "# Title\n\n| a | b |\n|---|---|\n| 1 | **x** |\n| \\|G\\| | 2 |\n\n![Fig](f.svg)\n";
+/// let html = robctl_quartercar::report::to_html(md);
+/// assert!(html.contains("<h1>Title</h1>") && html.contains("<th>a</th>"));
+/// assert!(html.contains("<td>|G|</td><td>2</td>")); // an escaped `|` stays in its cell
+/// assert!(html.contains("<td><strong>x</strong></td>") && html.contains("<img src=\"f.svg\""));
+/// ```
+pub fn to_html(markdown: &str) -> String {
+    let mut body = String::new();
+    let mut in_table = false;
+    for line in markdown.lines() {
+        let t = line.trim();
+        let is_row = t.starts_with('|');
+        if in_table && !is_row {
+            body.push_str("</table>\n");
+            in_table = false;
+        }
+        if is_row {
+            let cells = table_cells(t);
+            if cells
+                .iter()
+                .all(|c| !c.is_empty() && c.chars().all(|ch| matches!(ch, '-' | ':')))
+            {
+                continue; // the header separator
+            }
+            let tag = if in_table { "td" } else { "th" };
+            if !in_table {
+                body.push_str("<table>\n");
+                in_table = true;
+            }
+            let row: String = cells
+                .iter()
+                .map(|c| format!("<{tag}>{}</{tag}>", html_inline(c)))
+                .collect();
+            body.push_str(&format!("<tr>{row}</tr>\n"));
+        } else if let Some(h) = t.strip_prefix("## ") {
+            body.push_str(&format!("<h2>{}</h2>\n", html_inline(h)));
+        } else if let Some(h) = t.strip_prefix("# ") {
+            body.push_str(&format!("<h1>{}</h1>\n", html_inline(h)));
+        } else if let Some((alt, src)) = t
+            .strip_prefix("![")
+            .and_then(|r| r.strip_suffix(')'))
+            .and_then(|r| r.split_once("]("))
+        {
+            let (alt, src) = (html_escape(alt), html_escape(src));
+            body.push_str(&format!(
+                "<figure><img src=\"{src}\" alt=\"{alt}\"><figcaption>{alt}</figcaption></figure>\n"
+            ));
+        } else if !t.is_empty() {
+            body.push_str(&format!("<p>{}</p>\n", html_inline(t)));
+        }
+    }
+    if in_table {
+        body.push_str("</table>\n");
+    }
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>Quarter-car reproduction: report</title>\n<style>\n\
+         body {{ font-family: sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em; }}\n\
+         table {{ border-collapse: collapse; margin: 1em 0; }}\n\
+         th, td {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; }}\n\
+         th {{ background: #eee; }}\n\
+         img {{ max-width: 100%; }}\n\
+         figure {{ margin: 1.5em 0; }}\n\
+         </style>\n</head>\n<body>\n{body}</body>\n</html>\n"
+    )
+}
+
+/// Writes `report.json`, `report.md` and `report.html` into `dir` (created if missing),
+/// atomically.
 ///
 /// # Errors
 /// [`Error::Io`] if the folder cannot be created or a file written.
@@ -490,9 +645,34 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
 /// let dir = std::env::temp_dir().join("robctl-report-doctest2");
 /// robctl_quartercar::report::write_report(&dir, &serde_json::json!({"a": 1}), None)?;
 /// assert!(dir.join("report.json").exists() && dir.join("report.md").exists());
+/// assert!(dir.join("report.html").exists());
 /// # Ok::<(), robctl_quartercar::Error>(())
 /// ```
 pub fn write_report(dir: &Path, report: &Value, targets: Option<&Value>) -> Result<()> {
+    write_report_with_figures(dir, report, targets, &[])
+}
+
+/// As [`write_report`], with a "Figures" section in `report.md` and `report.html` that links
+/// the `(file, caption)` figures (as [`crate::figures::write_figures`] returns them).
+///
+/// # Errors
+/// [`Error::Io`] if the folder cannot be created or a file written.
+///
+/// # Example
+/// ```
+/// let dir = std::env::temp_dir().join("robctl-report-doctest3");
+/// let figs = [("fig.svg".to_string(), "A figure".to_string())];
+/// robctl_quartercar::report::write_report_with_figures(&dir, &serde_json::json!({"a": 1}), None, &figs)?;
+/// let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+/// assert!(html.contains("<img src=\"fig.svg\""));
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn write_report_with_figures(
+    dir: &Path,
+    report: &Value,
+    targets: Option<&Value>,
+    figures: &[(String, String)],
+) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
         path: dir.display().to_string(),
         source,
@@ -502,5 +682,7 @@ pub fn write_report(dir: &Path, report: &Value, targets: Option<&Value>) -> Resu
         why: e.to_string(),
     })?;
     write_atomic(&dir.join("report.json"), &text)?;
-    write_atomic(&dir.join("report.md"), &to_markdown(report, targets))
+    let md = to_markdown(report, targets) + &figures_markdown(figures);
+    write_atomic(&dir.join("report.md"), &md)?;
+    write_atomic(&dir.join("report.html"), &to_html(&md))
 }

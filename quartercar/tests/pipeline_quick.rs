@@ -2,9 +2,10 @@
 //! `targets.json` as a finite number, and the H1 block count of a 60 s record (145 blocks
 //! belong to 300 s only).
 
+use robctl_quartercar::figures::{FIGURES, write_figures};
 use robctl_quartercar::pipeline::{PipelineOptions, run};
 use robctl_quartercar::report::{
-    TARGETS_PATH, compare, load_targets, lookup, to_json, write_report,
+    TARGETS_PATH, compare, load_targets, lookup, to_json, write_report, write_report_with_figures,
 };
 use robctl_quartercar::rig::{Rig, RigConfig};
 
@@ -64,5 +65,19 @@ fn quick_pipeline_report_is_complete_and_finite() {
             .unwrap()
             .contains("| S3 |")
     );
+
+    // The figures of the run: every file written, with drawn lines, and linked from the report.
+    let figs = write_figures(&dir, &res).unwrap();
+    assert_eq!(figs.len(), FIGURES.len());
+    write_report_with_figures(&dir, &doc, Some(&targets), &figs).unwrap();
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    for (file, _) in &figs {
+        let svg = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(svg.contains("<polyline"), "{file} has no line");
+        assert!(
+            html.contains(&format!("<img src=\"{file}\"")),
+            "{file} not in report.html"
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
