@@ -13,3 +13,6 @@ pub mod rig;
 pub mod export;
 pub mod pipeline;
 pub mod report;
+
+// The SVG figures of a pipeline run (plotters).
+pub mod figures;
