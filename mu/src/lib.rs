@@ -1,6 +1,6 @@
 //! Structured singular value μ_Δ(M): a D-scaled upper bound with its scaling, a power-iteration
 //! lower bound with the destabilizing perturbation Δ (det(I − MΔ) = 0), both certified by
-//! direct evaluation, frequency sweeps, and μ-synthesis by D-K iteration ([`musyn`]).
+//! direct evaluation, frequency sweeps, and μ-synthesis by D-K iteration ([`musyn()`]).
 #![deny(missing_docs)]
 
 mod error;

@@ -97,7 +97,7 @@ pub fn mussv(m: &DMatrix<Complex64>, structure: &BlockStructure) -> Result<MuBou
 /// scaling is a scalar, the scaling dᵢ² = ‖wᵢ‖/‖aᵢ‖ read off the same vectors. When that D
 /// bound meets the lower bound to 1e-9 (the usual case for ≤ 3 full blocks), both are μ and
 /// nothing else runs. Otherwise the D optimizer of [`mu_upper`] runs from the better of that
-/// D and Osborne's, and the eigenvalue-based power iteration of [`mu_lower`] from the scaled
+/// D and Osborne's, and the eigenvalue-based power iteration of [`mu_lower`](crate::mu_lower) from the scaled
 /// matrix's singular vectors.
 ///
 /// # Errors

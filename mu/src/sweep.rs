@@ -1,4 +1,4 @@
-//! μ bounds over frequency: [`mussv`] at every point of an [`Frd`] (or of a [`StateSpace`]'s
+//! μ bounds over frequency: [`mussv`](crate::mussv()) at every point of an [`Frd`] (or of a [`StateSpace`]'s
 //! frequency response), in parallel over frequencies with rayon.
 //!
 //! Reference: as [`crate::mussv()`]. The grid is cut into contiguous chunks evaluated in
@@ -125,7 +125,7 @@ impl MuSweep {
 /// μ bounds of a frequency response at every frequency (parallel over frequencies).
 ///
 /// # Errors
-/// As [`mussv`] at the first failing frequency (the response must fit `structure`, finite);
+/// As [`mussv`](crate::mussv()) at the first failing frequency (the response must fit `structure`, finite);
 /// [`crate::Error::Argument`] for an empty response.
 ///
 /// # Example
