@@ -484,3 +484,101 @@ pub fn scale_plant(
     let sys = (&(&l * plant.sys())? * &r)?;
     Ok(GeneralizedPlant::new(sys, plant.nmeas(), plant.ncon())?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::mu_sweep_frd;
+    use nalgebra::dmatrix;
+
+    fn grid() -> Vec<f64> {
+        (0..80)
+            .map(|k| 10f64.powf(-2.0 + 4.0 * k as f64 / 79.0))
+            .collect()
+    }
+
+    /// `M(s) = D(s)⁻¹ N D(s)` with `N` constant and `D = diag(d(s), 1)`: μ(M(jω)) = μ(N) at
+    /// every ω (μ is invariant under the structure's scalings), and the pointwise optimal
+    /// scaling is `d(jω)` times N's. A fit of order ≥ 1 can therefore make the scaled bound
+    /// meet the pointwise one; order 0 cannot (|d| varies by 20 dB).
+    #[test]
+    fn a_known_dynamic_scaling_is_recovered() {
+        let n = StateSpace::gain(dmatrix![0.3, 2.0; 0.05, 0.4]).unwrap();
+        // d(s) = (s + 1)/(s + 10): stable, minimum phase, 0.1 at dc, 1 at ∞.
+        let d = StateSpace::new(
+            dmatrix![-10.0],
+            dmatrix![1.0],
+            dmatrix![-9.0],
+            dmatrix![1.0],
+        )
+        .unwrap();
+        let d_inv = d.inv().unwrap();
+        let one = constant(1.0).unwrap();
+        let left = append(&[&d_inv, &one]).unwrap();
+        let right = append(&[&d, &one]).unwrap();
+        let m = (&(&left * &n).unwrap() * &right).unwrap();
+        let s = BlockStructure::from_blk(&[[1, 1], [1, 1]]).unwrap();
+        let frd = m.freqresp(&grid()).unwrap();
+        let sw = mu_sweep_frd(&frd, &s).unwrap();
+        let fit = fit_dscales(&frd, &s, &sw, &DScaleOptions::default()).unwrap();
+        // The order-0 attempt is far off; the accepted fit meets the 1 % criterion.
+        let e0 = fit.tried.iter().find(|t| t.0 == 0).map(|t| t.1).unwrap();
+        assert!(e0 > 0.05, "order 0 should not fit: {e0}");
+        assert!(fit.orders[0] >= 1 && fit.orders[1] == 0, "{:?}", fit.orders);
+        assert!(fit.fitted_bound <= fit.pointwise_peak * 1.01);
+        assert!(fit.fitted_bound >= fit.pointwise_peak * (1.0 - 1e-9));
+        assert!(fit.fits.iter().all(|f| f.is_stable().unwrap()));
+        // The fitted bound is what scaled_bound reports for the same fits.
+        let b = scaled_bound(&frd, &s, &fit.fits).unwrap();
+        assert!((b - fit.fitted_bound).abs() <= 1e-12 * b);
+    }
+
+    #[test]
+    fn identity_scalings_leave_the_plant_unchanged() {
+        let p = StateSpace::new(
+            dmatrix![-1.0, 0.5; 0.0, -2.0],
+            dmatrix![1.0, 0.0, 1.0; 0.0, 1.0, 0.5],
+            dmatrix![1.0, 0.0; 0.0, 1.0; 1.0, 1.0],
+            dmatrix![0.0, 0.0, 1.0; 0.0, 0.0, 0.0; 0.0, 1.0, 0.0],
+        )
+        .unwrap();
+        let gp = GeneralizedPlant::new(p, 1, 1).unwrap();
+        let s = BlockStructure::from_blk(&[[1, 1], [1, 1]]).unwrap();
+        let id = DScales::identity(&s).unwrap();
+        let scaled = scale_plant(&gp, &s, &id.fits).unwrap();
+        let w = [0.1, 1.0, 10.0];
+        let a = gp.sys().freqresp(&w).unwrap();
+        let b = scaled.sys().freqresp(&w).unwrap();
+        for (x, y) in a.responses().iter().zip(b.responses()) {
+            assert!((x - y).norm() <= 1e-14 * x.norm());
+        }
+    }
+
+    #[test]
+    fn wrong_fits_and_options_are_rejected() {
+        let s = BlockStructure::from_blk(&[[1, 1], [1, 1]]).unwrap();
+        let frd = StateSpace::gain(dmatrix![0.3, 2.0; 0.05, 0.4])
+            .unwrap()
+            .freqresp(&grid())
+            .unwrap();
+        // One fit for two blocks.
+        assert!(scaled_bound(&frd, &s, &[constant(1.0).unwrap()]).is_err());
+        let sw = mu_sweep_frd(&frd, &s).unwrap();
+        let bad = DScaleOptions {
+            rel_tol: -1.0,
+            ..DScaleOptions::default()
+        };
+        assert!(fit_dscales(&frd, &s, &sw, &bad).is_err());
+        // Repeated scalars of size 2 are not fitted.
+        let rep = BlockStructure::from_blk(&[[2, 0], [1, 1]]).unwrap();
+        let m3 = StateSpace::gain(DMatrix::identity(3, 3) * 0.5)
+            .unwrap()
+            .freqresp(&grid())
+            .unwrap();
+        let sw3 = mu_sweep_frd(&m3, &rep).unwrap();
+        assert!(matches!(
+            fit_dscales(&m3, &rep, &sw3, &DScaleOptions::default()),
+            Err(Error::NotImplemented(_))
+        ));
+    }
+}

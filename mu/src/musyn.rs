@@ -396,3 +396,78 @@ fn record(iteration: usize, gamma: f64, x: &Iterate, d_fitted_bound: f64) -> DkI
         k_order: x.k.nx(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::dmatrix;
+    use robctl_lti::StateSpace;
+
+    /// The plant of the `musyn` doc example: uncertainty and performance channels around
+    /// 1/(s + 1).
+    fn plant() -> GeneralizedPlant {
+        let sys = StateSpace::new(
+            dmatrix![-1.0],
+            dmatrix![1.0, 1.0, 1.0],
+            dmatrix![0.5; 1.0; 1.0],
+            dmatrix![0.0, 0.0, 0.5; 0.0, 0.0, 0.1; 0.0, 1.0, 0.0],
+        )
+        .unwrap();
+        GeneralizedPlant::new(sys, 1, 1).unwrap()
+    }
+
+    fn grid() -> Vec<f64> {
+        (0..40)
+            .map(|k| 10f64.powf(-2.0 + 4.0 * k as f64 / 39.0))
+            .collect()
+    }
+
+    #[test]
+    fn bad_options_and_structures_are_named() {
+        let s = BlockStructure::from_blk(&[[1, 1], [1, 1]]).unwrap();
+        let mut o = MusynOptions::new(grid());
+        o.gamma_backoff = 0.9;
+        let e = musyn(&plant(), &s, &o).unwrap_err().to_string();
+        assert!(e.contains("gamma_backoff"), "{e}");
+        let o = MusynOptions::new(vec![1.0]);
+        assert!(musyn(&plant(), &s, &o).is_err());
+        let o = MusynOptions::new(vec![1.0, 0.5]);
+        assert!(musyn(&plant(), &s, &o).is_err());
+        // Three blocks for a 2 × 2 M.
+        let s3 = BlockStructure::from_blk(&[[1, 1], [1, 1], [1, 1]]).unwrap();
+        assert!(matches!(
+            musyn(&plant(), &s3, &MusynOptions::new(grid())),
+            Err(Error::Dimension { .. })
+        ));
+    }
+
+    #[test]
+    fn history_is_consistent_and_the_best_is_returned() {
+        let s = BlockStructure::from_blk(&[[1, 1], [1, 1]]).unwrap();
+        let mut o = MusynOptions::new(grid());
+        o.gamma_backoff = 1.03;
+        let r = musyn(&plant(), &s, &o).unwrap();
+        assert_eq!(r.history[0].iteration, 0);
+        assert_eq!(r.history[0].d_orders, vec![0, 0]);
+        for h in &r.history {
+            // A scaled H∞ norm bounds μ on the grid; the K-step's γ is that norm.
+            assert!(h.mu_peak <= h.gamma * (1.0 + 1e-6), "{h:?}");
+            assert!(h.mu_lower_peak <= h.mu_peak * (1.0 + 1e-9));
+        }
+        let best = r
+            .history
+            .iter()
+            .map(|h| h.mu_peak)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(r.mu_peak, best);
+        assert!(r.closed_loop.is_stable().unwrap());
+        // The returned closed loop is F_l(P, K) of the returned K.
+        let cl = plant().sys().lft(&r.k).unwrap();
+        let w = [0.3, 3.0];
+        let a = cl.freqresp(&w).unwrap();
+        let b = r.closed_loop.freqresp(&w).unwrap();
+        for (x, y) in a.responses().iter().zip(b.responses()) {
+            assert!((x - y).norm() <= 1e-10 * (1.0 + x.norm()));
+        }
+    }
+}
