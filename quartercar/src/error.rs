@@ -43,6 +43,16 @@ pub enum Error {
         /// What went wrong.
         why: String,
     },
+    /// A data file (a record CSV) has a bad header or row.
+    #[error("{path}:{line}: {why}")]
+    Data {
+        /// The file.
+        path: String,
+        /// The 1-based line number (1 is the header).
+        line: usize,
+        /// What is wrong, naming the column.
+        why: String,
+    },
     /// An I/O error, with the path involved.
     #[error("{path}: {source}")]
     Io {

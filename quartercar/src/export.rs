@@ -24,8 +24,11 @@ use robctl_lti::{StateSpace, TimeBase};
 use serde_json::{Map, Value, json};
 
 use crate::error::{Error, Result};
-use crate::pipeline::PipelineResult;
+use crate::pipeline::{Design, DesignWeights, PipelineResult};
 use crate::report::write_atomic;
+
+/// The measured outputs, the controllers' inputs.
+const Y: [&str; 2] = ["a_b", "a_w"];
 
 fn matrix(m: &DMatrix<f64>) -> Value {
     Value::Array(
@@ -155,32 +158,75 @@ pub fn read_model(v: &Value) -> Result<StateSpace> {
 /// # Ok::<(), robctl_quartercar::Error>(())
 /// ```
 pub fn models_json(res: &PipelineResult) -> Result<Value> {
-    let y = ["a_b", "a_w"];
-    let w = &res.options.design.weights;
+    let mut m = identified_models(
+        &res.identified.fit.model,
+        &res.uncertainty.weights[0].sys,
+        &res.uncertainty.weights[1].sys,
+    );
+    m.extend(design_models(&res.options.design.weights, &res.design)?);
+    Ok(models_document(m))
+}
+
+/// The identification's entries of `models.json`: `G` (the identified model, inputs
+/// `[x_a, i_v]`, outputs `[a_b, a_w]`) and the weights `W_ab`, `W_aw`.
+///
+/// # Example
+/// ```
+/// let w = robctl_lti::StateSpace::gain(nalgebra::dmatrix![0.1])?;
+/// let g = robctl_lti::StateSpace::gain(nalgebra::dmatrix![1.0, 2.0; 3.0, 4.0])?;
+/// let m = robctl_quartercar::export::identified_models(&g, &w, &w);
+/// assert_eq!(m.keys().collect::<Vec<_>>(), ["G", "W_ab", "W_aw"]);
+/// # Ok::<(), robctl_lti::Error>(())
+/// ```
+pub fn identified_models(
+    g: &StateSpace,
+    w_ab: &StateSpace,
+    w_aw: &StateSpace,
+) -> Map<String, Value> {
     let mut m = Map::new();
-    let mut put = |name: &str, v: Value| {
-        m.insert(name.to_string(), v);
-    };
-    put(
-        "G",
+    m.insert(
+        "G".into(),
         model_json(
-            &res.identified.fit.model,
+            g,
             "identified model (order 6 per output, s² zeros on x_a, Padé of the i_v delay)",
             &["x_a", "i_v"],
-            &y,
+            &Y,
         ),
     );
-    for (i, name) in ["W_ab", "W_aw"].iter().enumerate() {
-        put(
-            name,
+    for (name, w) in [("W_ab", w_ab), ("W_aw", w_aw)] {
+        m.insert(
+            name.into(),
             model_json(
-                &res.uncertainty.weights[i].sys,
+                w,
                 "multiplicative output-uncertainty weight",
                 &["in"],
                 &["out"],
             ),
         );
     }
+    m
+}
+
+/// The design's entries of `models.json`: the weights `Wp`, `Wr` of `w` and the controllers
+/// `K_full`, `K_reduced`, `K_discrete` of `d` (inputs `[a_b, a_w]`, output `i_v`).
+///
+/// # Errors
+/// [`Error::Argument`] if a weight cannot be rebuilt from `w`.
+///
+/// # Example
+/// ```no_run
+/// // no_run: needs a design (seconds in release).
+/// use robctl_quartercar::pipeline::{Design, DesignWeights};
+/// # fn get() -> Design { unimplemented!() }
+/// let m = robctl_quartercar::export::design_models(&DesignWeights::default(), &get())?;
+/// assert!(m.contains_key("K_discrete"));
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn design_models(w: &DesignWeights, d: &Design) -> Result<Map<String, Value>> {
+    let mut m = Map::new();
+    let mut put = |name: &str, v: Value| {
+        m.insert(name.to_string(), v);
+    };
     put(
         "Wp",
         model_json(&w.wp()?, "performance weight on a_b", &["a_b"], &["z_P"]),
@@ -189,29 +235,100 @@ pub fn models_json(res: &PipelineResult) -> Result<Value> {
         "Wr",
         model_json(&w.wr()?, "road weight [m]", &["w_r"], &["x_a"]),
     );
-    let d = &res.design;
     put(
         "K_full",
-        model_json(&d.k_full, "μ controller, u = K y", &y, &["i_v"]),
+        model_json(&d.k_full, "μ controller, u = K y", &Y, &["i_v"]),
     );
     put(
         "K_reduced",
-        model_json(&d.k_reduced, "Hankel-norm reduced controller", &y, &["i_v"]),
+        model_json(&d.k_reduced, "Hankel-norm reduced controller", &Y, &["i_v"]),
     );
     put(
         "K_discrete",
         model_json(
             &d.k_discrete,
             "reduced controller, Tustin at the rig's rate (what runs on the rig)",
-            &y,
+            &Y,
             &["i_v"],
         ),
     );
-    Ok(json!({
+    Ok(m)
+}
+
+/// A `robctl-models/1` document (module docs) holding `models` (name → [`model_json`]).
+///
+/// # Example
+/// ```
+/// use robctl_quartercar::export::{model_json, models_document, read_model};
+/// let k = robctl_lti::StateSpace::gain(nalgebra::dmatrix![0.5, -0.25])?;
+/// let mut m = serde_json::Map::new();
+/// m.insert("K".into(), model_json(&k, "a static gain", &["a_b", "a_w"], &["i_v"]));
+/// let doc = models_document(m);
+/// assert_eq!(doc["schema"], "robctl-models/1");
+/// assert_eq!(read_model(&doc["models"]["K"])?, k);
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn models_document(models: Map<String, Value>) -> Value {
+    json!({
         "schema": "robctl-models/1",
         "about": "State-space models of a quarter-car pipeline run; see robctl_quartercar::export.",
-        "models": Value::Object(m),
-    }))
+        "models": Value::Object(models),
+    })
+}
+
+/// Writes the JSON document `doc` pretty-printed to `path`, atomically.
+///
+/// # Errors
+/// [`Error::Io`] naming the file that could not be written.
+///
+/// # Example
+/// ```
+/// let path = std::env::temp_dir().join(format!("write_json_doc_{}.json", std::process::id()));
+/// robctl_quartercar::export::write_json(&path, &serde_json::json!({"a": 1}))?;
+/// assert!(std::fs::read_to_string(&path).unwrap().contains("\"a\": 1"));
+/// std::fs::remove_file(&path).unwrap();
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn write_json(path: &Path, doc: &Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(doc).map_err(|e| Error::Config {
+        path: path.display().to_string(),
+        why: e.to_string(),
+    })?;
+    write_atomic(path, &text)
+}
+
+/// Reads a `robctl-models/1` file and returns its `models` object (name → model JSON; read
+/// one with [`read_model`]).
+///
+/// # Errors
+/// [`Error::Io`] if the file cannot be read; [`Error::Config`] if it is not JSON or has no
+/// `models` object.
+///
+/// # Example
+/// ```
+/// use robctl_quartercar::export::{models_document, read_models_file, write_json};
+/// let path = std::env::temp_dir().join(format!("models_doc_{}.json", std::process::id()));
+/// write_json(&path, &models_document(serde_json::Map::new()))?;
+/// assert!(read_models_file(&path)?.is_empty());
+/// std::fs::remove_file(&path).unwrap();
+/// assert!(read_models_file("/no/such/models.json").is_err());
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn read_models_file(path: impl AsRef<Path>) -> Result<Map<String, Value>> {
+    let p = path.as_ref();
+    let text = std::fs::read_to_string(p).map_err(|source| Error::Io {
+        path: p.display().to_string(),
+        source,
+    })?;
+    let bad = |why: String| Error::Config {
+        path: p.display().to_string(),
+        why,
+    };
+    let v: Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    match v.get("models") {
+        Some(Value::Object(m)) => Ok(m.clone()),
+        _ => Err(bad("no \"models\" object (schema robctl-models/1)".into())),
+    }
 }
 
 /// Writes `models.json` and, with `series`, the identification and closed-loop records as
@@ -234,11 +351,7 @@ pub fn write_outputs(dir: &Path, res: &PipelineResult, series: bool) -> Result<(
         path: dir.display().to_string(),
         source,
     })?;
-    let text = serde_json::to_string_pretty(&models_json(res)?).map_err(|e| Error::Config {
-        path: "models.json".into(),
-        why: e.to_string(),
-    })?;
-    write_atomic(&dir.join("models.json"), &text)?;
+    write_json(&dir.join("models.json"), &models_json(res)?)?;
     if series {
         res.identification_record
             .write_csv(dir.join("identification.csv"))?;

@@ -22,11 +22,12 @@ mod uncertainty;
 mod validate;
 
 pub use closed_loop::{
-    BandDb, ClosedLoopValidation, Comparison, SATURATION_LEVEL, closed_loop_validation,
+    BandDb, ClosedLoopValidation, Comparison, LinearPrediction, RigClosedLoop, SATURATION_LEVEL,
+    closed_loop_on_rig, closed_loop_validation, linear_prediction,
 };
 pub use design::{
-    Design, DesignOptions, DesignWeights, SynthesisFigures, design_controller, generalized_plant,
-    mu_grid, rp_structure,
+    Design, DesignOptions, DesignWeights, SynthesisFigures, design_controller, design_from_models,
+    generalized_plant, mu_grid, rp_structure,
 };
 pub use experiment::{Seeds, identification_experiment};
 pub use identify::{IdentFigures, Identified, ModeFigure, identify_model, mimo_h1};

@@ -14,7 +14,10 @@ use std::path::{Path, PathBuf};
 use serde_json::{Map, Value, json};
 
 use crate::error::{Error, Result};
-use crate::pipeline::{Comparison, ModeFigure, PipelineResult, WeightBand};
+use crate::pipeline::{
+    Comparison, Identified, LinearPrediction, ModeFigure, PassiveValidation, PipelineResult,
+    RigClosedLoop, SynthesisFigures, UncertaintyWeights, WeightBand,
+};
 
 /// The shipped acceptance targets (`../shared/quartercar/targets.json` from this crate).
 pub const TARGETS_PATH: &str = concat!(
@@ -82,6 +85,143 @@ fn set_band(root: &mut Value, path: &str, b: &Option<WeightBand>) {
     }
 }
 
+fn set_identified(doc: &mut Value, id: &Identified) {
+    let f = &id.figures;
+    set(doc, "identification.h1_blocks", json!(f.h1_blocks));
+    set_num(doc, "identification.delay_ms", f.delay_ms);
+    set_mode(doc, "identification.body_mode", &f.body_mode);
+    set_mode(doc, "identification.wheel_hop_mode", &f.wheel_hop_mode);
+    set_mode(doc, "identification.bushing_mode", &f.bushing_mode);
+    set_mode(doc, "identification.iv_ab_zero", &f.iv_ab_zero);
+    for (i, out) in ["ab", "aw"].iter().enumerate() {
+        for (j, inp) in ["xa", "iv"].iter().enumerate() {
+            set_num(
+                doc,
+                &format!("identification.median_rel_err.{inp}_{out}"),
+                f.median_rel_err[i][j],
+            );
+        }
+    }
+    let rep = &id.fit.report;
+    set_num(doc, "identification.fit.cost", rep.cost);
+    set_num(
+        doc,
+        "identification.fit.realization_error",
+        rep.realization_error,
+    );
+    set(
+        doc,
+        "identification.fit.model_states",
+        json!(id.fit.model.nx()),
+    );
+}
+
+fn set_uncertainty(doc: &mut Value, u: &UncertaintyWeights) {
+    set_band(doc, "uncertainty.a_b", &u.figures.a_b);
+    set_band(doc, "uncertainty.a_w", &u.figures.a_w);
+    for (i, name) in ["a_b", "a_w"].iter().enumerate() {
+        set(
+            doc,
+            &format!("uncertainty.{name}.order"),
+            json!(u.weights[i].order),
+        );
+        set_num(
+            doc,
+            &format!("uncertainty.{name}.frac_under"),
+            u.figures.frac_under[i],
+        );
+        set_num(
+            doc,
+            &format!("uncertainty.{name}.max_err_db"),
+            u.weights[i].max_err_db,
+        );
+    }
+}
+
+/// The identification figures (I1–I9 and the fit) and the weights' figures (U1–U4) of the
+/// stand-alone `identify` step, under the same keys as in `report.json`
+/// (`identification.*`, `uncertainty.*`).
+///
+/// # Example
+/// ```no_run
+/// // no_run: needs a record long enough for a good fit (seconds in release).
+/// use robctl_quartercar::pipeline::*;
+/// use robctl_quartercar::report::{identification_json, lookup};
+/// use robctl_quartercar::rig::{Rig, RigConfig};
+/// let rec = identification_experiment(&Rig::new(RigConfig::default())?, 60.0,
+///                                     &Seeds::default())?;
+/// let id = identify_model(mimo_h1(&rec)?)?;
+/// let doc = identification_json(&id, &output_uncertainty(&id)?);
+/// assert!(lookup(&doc, "identification.delay_ms").is_some());
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn identification_json(id: &Identified, unc: &UncertaintyWeights) -> Value {
+    let mut doc = json!({ "schema": "quartercar-identification/1" });
+    set_identified(&mut doc, id);
+    set_uncertainty(&mut doc, unc);
+    doc
+}
+
+/// The synthesis figures (S1–S7, the D-K history, the reductions tried) of the stand-alone
+/// `design` step, under the same keys as in `report.json` (`synthesis.*`).
+///
+/// # Example
+/// ```no_run
+/// // no_run: a D-K iteration takes seconds in release.
+/// use robctl_quartercar::pipeline::*;
+/// # fn get() -> Design { unimplemented!() }
+/// let d: Design = get();
+/// let doc = robctl_quartercar::report::synthesis_json(&d.figures);
+/// assert!(doc["synthesis"]["dk_history"].is_array());
+/// ```
+pub fn synthesis_json(f: &SynthesisFigures) -> Value {
+    let mut doc = json!({ "schema": "quartercar-synthesis/1" });
+    set_synthesis(&mut doc, f);
+    doc
+}
+
+/// The validation figures of the stand-alone `validate` step under the `report.json` keys
+/// (`validation.*`, `identification.passive_optimum_c` and the passive sweep): the passive /
+/// open-loop runs `pv`, the controller on the rig `cl` and, when the model and the continuous
+/// controller were at hand, the linear prediction `lin` (V12, V13; absent otherwise).
+///
+/// # Example
+/// ```no_run
+/// // no_run: needs the closed loop on the rig (seconds in release).
+/// use robctl_quartercar::pipeline::*;
+/// # fn get() -> (PassiveValidation, RigClosedLoop) { unimplemented!() }
+/// let (pv, cl) = get();
+/// let doc = robctl_quartercar::report::validation_json(&pv, &cl, None);
+/// assert!(doc["validation"]["linear_closed_loop_stable"].is_null());
+/// ```
+pub fn validation_json(
+    pv: &PassiveValidation,
+    cl: &RigClosedLoop,
+    lin: Option<&LinearPrediction>,
+) -> Value {
+    let mut doc = json!({ "schema": "quartercar-validation/1" });
+    set_passive(&mut doc, pv);
+    set_comparison(&mut doc, "validation.vs_open_loop", &cl.vs_open_loop);
+    set_comparison(&mut doc, "validation.vs_passive", &cl.vs_passive);
+    set_rig_loop(
+        &mut doc,
+        cl.rms_closed_loop,
+        cl.rms_reduction_vs_open_loop,
+        cl.rms_reduction_vs_passive,
+        cl.saturation_fraction,
+    );
+    if let Some(l) = lin {
+        set_linear(
+            &mut doc,
+            l.linear_atten_1_5hz_mean_db,
+            l.linear_minus_nonlinear_1_5hz_db,
+            l.linear_amp_20_100hz_db,
+            l.linear_closed_loop_stable,
+        );
+    }
+    doc
+}
+
 /// The `report.json` document of a pipeline run.
 ///
 /// # Example
@@ -110,84 +250,15 @@ pub fn to_json(res: &PipelineResult) -> Value {
         .map(|(k, v)| (k.clone(), json!(v)))
         .collect();
     set(&mut doc, "stage_seconds", Value::Object(st));
-    let f = &res.identified.figures;
-    set(&mut doc, "identification.h1_blocks", json!(f.h1_blocks));
-    set_num(&mut doc, "identification.delay_ms", f.delay_ms);
-    set_mode(&mut doc, "identification.body_mode", &f.body_mode);
-    set_mode(&mut doc, "identification.wheel_hop_mode", &f.wheel_hop_mode);
-    set_mode(&mut doc, "identification.bushing_mode", &f.bushing_mode);
-    set_mode(&mut doc, "identification.iv_ab_zero", &f.iv_ab_zero);
-    for (i, out) in ["ab", "aw"].iter().enumerate() {
-        for (j, inp) in ["xa", "iv"].iter().enumerate() {
-            set_num(
-                &mut doc,
-                &format!("identification.median_rel_err.{inp}_{out}"),
-                f.median_rel_err[i][j],
-            );
-        }
-    }
-    let rep = &res.identified.fit.report;
-    set_num(&mut doc, "identification.fit.cost", rep.cost);
-    set_num(
-        &mut doc,
-        "identification.fit.realization_error",
-        rep.realization_error,
-    );
-    set(
-        &mut doc,
-        "identification.fit.model_states",
-        json!(res.identified.fit.model.nx()),
-    );
-    let v = &res.validation;
-    set_num(
-        &mut doc,
-        "identification.passive_optimum_c",
-        v.passive_optimum_c,
-    );
-    set(
-        &mut doc,
-        "identification.passive_sweep",
-        Value::Array(
-            v.sweep
-                .iter()
-                .map(|(c, r)| json!({"c": c, "rms_a_b": r}))
-                .collect(),
-        ),
-    );
-    set_num(
-        &mut doc,
-        "validation.passive_vs_open_loop.atten_1_5hz_mean_db",
-        v.passive_vs_open_loop_atten_db,
-    );
-    set_num(&mut doc, "validation.rms_ab.open_loop", v.rms_open_loop);
-    set_num(&mut doc, "validation.rms_ab.passive", v.rms_passive);
-    let u = &res.uncertainty;
-    set_band(&mut doc, "uncertainty.a_b", &u.figures.a_b);
-    set_band(&mut doc, "uncertainty.a_w", &u.figures.a_w);
-    for (i, name) in ["a_b", "a_w"].iter().enumerate() {
-        set(
-            &mut doc,
-            &format!("uncertainty.{name}.order"),
-            json!(u.weights[i].order),
-        );
-        set_num(
-            &mut doc,
-            &format!("uncertainty.{name}.frac_under"),
-            u.figures.frac_under[i],
-        );
-        set_num(
-            &mut doc,
-            &format!("uncertainty.{name}.max_err_db"),
-            u.weights[i].max_err_db,
-        );
-    }
-    set_synthesis(&mut doc, res);
+    set_identified(&mut doc, &res.identified);
+    set_passive(&mut doc, &res.validation);
+    set_uncertainty(&mut doc, &res.uncertainty);
+    set_synthesis(&mut doc, &res.design.figures);
     set_closed_loop(&mut doc, res);
     doc
 }
 
-fn set_synthesis(doc: &mut Value, res: &PipelineResult) {
-    let f = &res.design.figures;
+fn set_synthesis(doc: &mut Value, f: &SynthesisFigures) {
     set(doc, "synthesis.plant_order", json!(f.plant_order));
     set_num(doc, "synthesis.mu_iter0", f.mu_iter0);
     set_num(doc, "synthesis.mu_best", f.mu_best);
@@ -274,41 +345,58 @@ fn set_comparison(doc: &mut Value, path: &str, c: &Comparison) {
     }
 }
 
+fn set_passive(doc: &mut Value, v: &PassiveValidation) {
+    set_num(doc, "identification.passive_optimum_c", v.passive_optimum_c);
+    set(
+        doc,
+        "identification.passive_sweep",
+        Value::Array(
+            v.sweep
+                .iter()
+                .map(|(c, r)| json!({"c": c, "rms_a_b": r}))
+                .collect(),
+        ),
+    );
+    set_num(
+        doc,
+        "validation.passive_vs_open_loop.atten_1_5hz_mean_db",
+        v.passive_vs_open_loop_atten_db,
+    );
+    set_num(doc, "validation.rms_ab.open_loop", v.rms_open_loop);
+    set_num(doc, "validation.rms_ab.passive", v.rms_passive);
+}
+
+fn set_rig_loop(doc: &mut Value, rms: f64, red_ol: f64, red_p: f64, sat: f64) {
+    set_num(doc, "validation.rms_ab.closed_loop", rms);
+    set_num(doc, "validation.rms_ab_reduction.vs_open_loop", red_ol);
+    set_num(doc, "validation.rms_ab_reduction.vs_passive", red_p);
+    set_num(doc, "validation.saturation_fraction", sat);
+}
+
+fn set_linear(doc: &mut Value, atten: f64, lin_minus: f64, amp: f64, stable: bool) {
+    set_num(doc, "validation.linear_atten_1_5hz_mean_db", atten);
+    set_num(doc, "validation.linear_minus_nonlinear_1_5hz_db", lin_minus);
+    set_num(doc, "validation.linear_amp_20_100hz_db", amp);
+    set(doc, "validation.linear_closed_loop_stable", json!(stable));
+}
+
 fn set_closed_loop(doc: &mut Value, res: &PipelineResult) {
     let v = &res.closed_loop;
     set_comparison(doc, "validation.vs_open_loop", &v.vs_open_loop);
     set_comparison(doc, "validation.vs_passive", &v.vs_passive);
-    set_num(doc, "validation.rms_ab.closed_loop", v.rms_closed_loop);
-    set_num(
+    set_rig_loop(
         doc,
-        "validation.rms_ab_reduction.vs_open_loop",
+        v.rms_closed_loop,
         v.rms_reduction_vs_open_loop,
-    );
-    set_num(
-        doc,
-        "validation.rms_ab_reduction.vs_passive",
         v.rms_reduction_vs_passive,
+        v.saturation_fraction,
     );
-    set_num(doc, "validation.saturation_fraction", v.saturation_fraction);
-    set_num(
+    set_linear(
         doc,
-        "validation.linear_atten_1_5hz_mean_db",
         v.linear_atten_1_5hz_mean_db,
-    );
-    set_num(
-        doc,
-        "validation.linear_minus_nonlinear_1_5hz_db",
         v.linear_minus_nonlinear_1_5hz_db,
-    );
-    set_num(
-        doc,
-        "validation.linear_amp_20_100hz_db",
         v.linear_amp_20_100hz_db,
-    );
-    set(
-        doc,
-        "validation.linear_closed_loop_stable",
-        json!(v.linear_closed_loop_stable),
+        v.linear_closed_loop_stable,
     );
 }
 

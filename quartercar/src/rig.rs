@@ -16,6 +16,8 @@
 //! * [`record_inputs`]: the deterministic inputs of the reference records (RIG.md §9);
 //!   [`road_signal`] and [`iv_signal`]: the excitation recipe of RIG.md §8;
 //!   [`passive_sweep`]: RMS body acceleration over a range of passive dampers (RIG.md §7).
+//! * [`read_record_csv`] / [`parse_record_csv`]: a record CSV (a real rig's log) back into a
+//!   [`RigRecord`], with line-numbered errors.
 //! * [`linear_frf`]: the exact frequency response of the linearised rig (RIG.md §10).
 //!
 //! # Example
@@ -31,6 +33,7 @@
 //! ```
 
 mod config;
+mod csv_in;
 mod linear;
 mod model;
 mod record;
@@ -43,6 +46,7 @@ pub use config::{
     RecordConfig, RigConfig, RoadConfig, SeedsConfig, SensorsConfig, SimConfig, SpringConfig,
     WheelConfig,
 };
+pub use csv_in::{parse_record_csv, read_record_csv};
 pub use linear::linear_frf;
 pub use model::{
     Accelerations, ActiveDamper, DamperLaw, Mechanics, NX, PassiveDamper, QuarterCar, RigState,

@@ -157,9 +157,168 @@ fn linear_loop(g: &StateSpace, k: &StateSpace) -> Result<StateSpace> {
     Ok(p.lft(k)?)
 }
 
+/// The rig part of the closed-loop validation (V1–V11): the H1 estimate and the comparisons
+/// against the stage-5 references, without the linear prediction.
+#[derive(Debug, Clone)]
+pub struct RigClosedLoop {
+    /// H1 road (measured x_a) → a_b with the controller on the rig.
+    pub h_closed_loop: FrfEstimate,
+    /// V1–V4 (the rig, against the open-loop active damper).
+    pub vs_open_loop: Comparison,
+    /// V5–V8 (the rig, against the passive damper).
+    pub vs_passive: Comparison,
+    /// RMS of the measured a_b in closed loop \[m/s²\].
+    pub rms_closed_loop: f64,
+    /// V9: `1 − RMS_CL / RMS_open_loop`.
+    pub rms_reduction_vs_open_loop: f64,
+    /// V10: `1 − RMS_CL / RMS_passive`.
+    pub rms_reduction_vs_passive: f64,
+    /// V11: fraction of the samples with `|i_v| ≥ 0.999`.
+    pub saturation_fraction: f64,
+    /// The closed-loop record of the rig (all signals).
+    pub record: RigRecord,
+}
+
+/// The linear prediction of the closed loop (V12, V13) on the bins of a rig estimate.
+#[derive(Debug, Clone)]
+pub struct LinearPrediction {
+    /// The linear prediction road → a_b (identified G, reduced continuous K).
+    pub h_linear_closed_loop: Vec<Complex64>,
+    /// The identified model's open loop road → a_b.
+    pub h_linear_open_loop: Vec<Complex64>,
+    /// The linear prediction's attenuation vs the linear open loop, 1–5 Hz mean \[dB\].
+    pub linear_atten_1_5hz_mean_db: f64,
+    /// V12: linear minus rig, 1–5 Hz mean attenuation \[dB\].
+    pub linear_minus_nonlinear_1_5hz_db: f64,
+    /// V13: the linear prediction's amplification vs the linear open loop, max over 20–100 Hz.
+    pub linear_amp_20_100hz_db: f64,
+    /// Whether the linear closed loop (identified G, reduced K) is stable.
+    pub linear_closed_loop_stable: bool,
+}
+
+/// Runs the closed loop on the rig (discrete `k_discrete`, `i_ext = 0`) on the road of
+/// `road_seed` with `noise`, and computes V1–V11 against the stage-5 references `passive`.
+/// This is [`closed_loop_validation`] without the linear prediction, for a controller whose
+/// model is not at hand.
+///
+/// # Errors
+/// [`Error::Argument`] for a bad duration or a controller the rig rejects (it must be
+/// discrete at the rig's rate, 2 inputs, 1 output); rig and H1 errors.
+///
+/// # Example
+/// ```no_run
+/// // no_run: needs a designed controller (stages 1–7, seconds in release).
+/// use robctl_quartercar::pipeline::*;
+/// use robctl_quartercar::rig::{Noise, Rig, RigConfig};
+/// # fn k() -> robctl_lti::StateSpace { unimplemented!() }
+/// let rig = Rig::new(RigConfig::default())?;
+/// let pv = passive_validation(&rig, 300.0, 1, Noise::Seeded(3))?;
+/// let v = closed_loop_on_rig(&rig, 300.0, 1, Noise::Seeded(3), &k(), &pv)?;
+/// assert!(v.vs_open_loop.atten_1_5hz.mean > 0.0);
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn closed_loop_on_rig(
+    rig: &Rig,
+    seconds: f64,
+    road_seed: u64,
+    noise: Noise,
+    k_discrete: &StateSpace,
+    passive: &PassiveValidation,
+) -> Result<RigClosedLoop> {
+    let cfg = rig.config();
+    let n = samples(seconds, cfg.sim.fs)?;
+    let x_a = road_signal(cfg, n, road_seed)?;
+    let rec = rig.simulate(
+        &x_a,
+        Mode::ClosedLoop {
+            controller: k_discrete,
+            i_ext: None,
+        },
+        noise,
+    )?;
+    let h_cl = road_to_ab(&rec)?;
+    let vs_open_loop = compare(&h_cl, &passive.h_open_loop)?;
+    let vs_passive = compare(&h_cl, &passive.h_passive)?;
+    let rms_cl = rms(&rec.a_b);
+    let saturated = rec
+        .i_v
+        .iter()
+        .filter(|i| i.abs() >= SATURATION_LEVEL)
+        .count();
+    Ok(RigClosedLoop {
+        rms_reduction_vs_open_loop: 1.0 - rms_cl / passive.rms_open_loop,
+        rms_reduction_vs_passive: 1.0 - rms_cl / passive.rms_passive,
+        rms_closed_loop: rms_cl,
+        saturation_fraction: saturated as f64 / rec.i_v.len().max(1) as f64,
+        h_closed_loop: h_cl,
+        record: rec,
+        vs_open_loop,
+        vs_passive,
+    })
+}
+
+/// The linear prediction (V12, V13) of the loop closed on the identified model `g` (inputs
+/// `[x_a, i_v]`, outputs `[a_b, a_w]`) by the continuous controller `k`, on the bins of the
+/// rig's closed-loop estimate `rig` (whose 1–5 Hz attenuation V12 is measured against).
+///
+/// # Errors
+/// [`Error::Argument`] if the bins miss the 1–5 Hz or 20–100 Hz band; LTI errors (the LFT,
+/// the frequency responses).
+///
+/// # Example
+/// ```no_run
+/// // no_run: needs the whole pipeline (stages 1–7, seconds in release).
+/// use robctl_quartercar::pipeline::*;
+/// # fn get() -> (RigClosedLoop, robctl_lti::StateSpace, robctl_lti::StateSpace) { unimplemented!() }
+/// let (on_rig, g, k_reduced) = get();
+/// let lin = linear_prediction(&g, &k_reduced, &on_rig)?;
+/// assert!(lin.linear_closed_loop_stable);
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn linear_prediction(
+    g: &StateSpace,
+    k: &StateSpace,
+    rig: &RigClosedLoop,
+) -> Result<LinearPrediction> {
+    let h_cl = &rig.h_closed_loop;
+    let lin = linear_loop(g, k)?;
+    let linear_closed_loop_stable = lin.is_stable()?;
+    let w: Vec<f64> = h_cl
+        .freqs_hz
+        .iter()
+        .map(|f| 2.0 * std::f64::consts::PI * f)
+        .collect();
+    let first = |m: &DMatrix<Complex64>| m[(0, 0)];
+    let h_lin_cl: Vec<Complex64> = lin.freqresp(&w)?.responses().iter().map(first).collect();
+    let h_lin_ol: Vec<Complex64> = g
+        .select(&[0], &[0])?
+        .freqresp(&w)?
+        .responses()
+        .iter()
+        .map(first)
+        .collect();
+    let lin_db: Vec<(f64, f64)> = h_cl
+        .freqs_hz
+        .iter()
+        .zip(h_lin_cl.iter().zip(h_lin_ol.iter()))
+        .map(|(f, (c, o))| (*f, 20.0 * (c.norm() / o.norm()).log10()))
+        .collect();
+    let linear_atten = -band(&lin_db, 1.0, 5.0)?.mean;
+    let linear_amp = band(&lin_db, 20.0, 100.0)?.max;
+    Ok(LinearPrediction {
+        h_linear_closed_loop: h_lin_cl,
+        h_linear_open_loop: h_lin_ol,
+        linear_atten_1_5hz_mean_db: linear_atten,
+        linear_minus_nonlinear_1_5hz_db: linear_atten - rig.vs_open_loop.atten_1_5hz.mean,
+        linear_amp_20_100hz_db: linear_amp,
+        linear_closed_loop_stable,
+    })
+}
+
 /// Runs the closed loop on the rig (discrete `k_discrete`, `i_ext = 0`) on the road of
 /// `road_seed` with `noise`, and computes V1–V13 against the stage-5 references `passive`
-/// and the linear prediction from the identified model `g` with the continuous `k`.
+/// and the linear prediction from the identified model `g` with the continuous `k`
+/// ([`closed_loop_on_rig`] followed by [`linear_prediction`]).
 ///
 /// # Errors
 /// [`Error::Argument`] for a bad duration or a controller the rig rejects (it must be
@@ -193,68 +352,23 @@ pub fn closed_loop_validation(
     g: &StateSpace,
     passive: &PassiveValidation,
 ) -> Result<ClosedLoopValidation> {
-    let cfg = rig.config();
-    let n = samples(seconds, cfg.sim.fs)?;
-    let x_a = road_signal(cfg, n, road_seed)?;
-    let rec = rig.simulate(
-        &x_a,
-        Mode::ClosedLoop {
-            controller: k_discrete,
-            i_ext: None,
-        },
-        noise,
-    )?;
-    let h_cl = road_to_ab(&rec)?;
-    let vs_open_loop = compare(&h_cl, &passive.h_open_loop)?;
-    let vs_passive = compare(&h_cl, &passive.h_passive)?;
-    let rms_cl = rms(&rec.a_b);
-    let saturated = rec
-        .i_v
-        .iter()
-        .filter(|i| i.abs() >= SATURATION_LEVEL)
-        .count();
-
-    // The linear prediction on the same bins.
-    let lin = linear_loop(g, k)?;
-    let linear_closed_loop_stable = lin.is_stable()?;
-    let w: Vec<f64> = h_cl
-        .freqs_hz
-        .iter()
-        .map(|f| 2.0 * std::f64::consts::PI * f)
-        .collect();
-    let first = |m: &DMatrix<Complex64>| m[(0, 0)];
-    let h_lin_cl: Vec<Complex64> = lin.freqresp(&w)?.responses().iter().map(first).collect();
-    let h_lin_ol: Vec<Complex64> = g
-        .select(&[0], &[0])?
-        .freqresp(&w)?
-        .responses()
-        .iter()
-        .map(first)
-        .collect();
-    let lin_db: Vec<(f64, f64)> = h_cl
-        .freqs_hz
-        .iter()
-        .zip(h_lin_cl.iter().zip(h_lin_ol.iter()))
-        .map(|(f, (c, o))| (*f, 20.0 * (c.norm() / o.norm()).log10()))
-        .collect();
-    let linear_atten = -band(&lin_db, 1.0, 5.0)?.mean;
-    let linear_amp = band(&lin_db, 20.0, 100.0)?.max;
-
+    let on_rig = closed_loop_on_rig(rig, seconds, road_seed, noise, k_discrete, passive)?;
+    let lin = linear_prediction(g, k, &on_rig)?;
     Ok(ClosedLoopValidation {
-        linear_minus_nonlinear_1_5hz_db: linear_atten - vs_open_loop.atten_1_5hz.mean,
-        linear_atten_1_5hz_mean_db: linear_atten,
-        linear_amp_20_100hz_db: linear_amp,
-        linear_closed_loop_stable,
-        rms_reduction_vs_open_loop: 1.0 - rms_cl / passive.rms_open_loop,
-        rms_reduction_vs_passive: 1.0 - rms_cl / passive.rms_passive,
-        rms_closed_loop: rms_cl,
-        saturation_fraction: saturated as f64 / rec.i_v.len().max(1) as f64,
-        h_closed_loop: h_cl,
-        record: rec,
-        h_linear_closed_loop: h_lin_cl,
-        h_linear_open_loop: h_lin_ol,
-        vs_open_loop,
-        vs_passive,
+        h_closed_loop: on_rig.h_closed_loop,
+        h_linear_closed_loop: lin.h_linear_closed_loop,
+        h_linear_open_loop: lin.h_linear_open_loop,
+        vs_open_loop: on_rig.vs_open_loop,
+        vs_passive: on_rig.vs_passive,
+        rms_closed_loop: on_rig.rms_closed_loop,
+        rms_reduction_vs_open_loop: on_rig.rms_reduction_vs_open_loop,
+        rms_reduction_vs_passive: on_rig.rms_reduction_vs_passive,
+        saturation_fraction: on_rig.saturation_fraction,
+        linear_atten_1_5hz_mean_db: lin.linear_atten_1_5hz_mean_db,
+        linear_minus_nonlinear_1_5hz_db: lin.linear_minus_nonlinear_1_5hz_db,
+        linear_amp_20_100hz_db: lin.linear_amp_20_100hz_db,
+        linear_closed_loop_stable: lin.linear_closed_loop_stable,
+        record: on_rig.record,
     })
 }
 

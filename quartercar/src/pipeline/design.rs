@@ -318,12 +318,41 @@ pub fn design_controller(
     unc: &UncertaintyWeights,
     opts: &DesignOptions,
 ) -> Result<Design> {
-    let plant = generalized_plant(
+    design_from_models(
         &id.fit.model,
         &unc.weights[0].sys,
         &unc.weights[1].sys,
-        &opts.weights,
-    )?;
+        opts,
+    )
+}
+
+/// [`design_controller`] from bare models: the identified plant `g` (inputs `[x_a, i_v]`,
+/// outputs `[a_b, a_w]`) and the output-uncertainty weights `w_ab`, `w_aw` (SISO), e.g. as
+/// read back from `models.json` ([`crate::export::read_model`]).
+///
+/// # Errors
+/// As [`design_controller`]; [`Error::Argument`] / LTI errors if the models have the wrong
+/// shapes for the generalized plant.
+///
+/// # Example
+/// ```no_run
+/// // no_run: a D-K iteration takes seconds in release.
+/// use robctl_quartercar::export::read_model;
+/// use robctl_quartercar::pipeline::{design_from_models, DesignOptions};
+/// let doc: serde_json::Value =
+///     serde_json::from_str(&std::fs::read_to_string("out/models.json").unwrap()).unwrap();
+/// let m = |n: &str| read_model(&doc["models"][n]);
+/// let d = design_from_models(&m("G")?, &m("W_ab")?, &m("W_aw")?, &DesignOptions::default())?;
+/// assert!(d.k_discrete.is_stable()?);
+/// # Ok::<(), robctl_quartercar::Error>(())
+/// ```
+pub fn design_from_models(
+    g: &StateSpace,
+    w_ab: &StateSpace,
+    w_aw: &StateSpace,
+    opts: &DesignOptions,
+) -> Result<Design> {
+    let plant = generalized_plant(g, w_ab, w_aw, &opts.weights)?;
     let s = rp_structure()?;
     let grid = mu_grid();
     let mut mo = MusynOptions::new(grid.clone());
