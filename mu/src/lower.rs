@@ -388,6 +388,8 @@ pub(crate) const POWER_ITERS: usize = 400;
 /// Convergence of the unit vectors: an eigenvalue error ~ tol² for the polished certificate
 /// and a D read off the vectors accurate to ~tol.
 pub(crate) const POWER_TOL: f64 = 1e-11;
+/// The largest relative residual `‖(I − MΔ)x‖/(1 + ‖M‖σ̄(Δ))` accepted as a certificate.
+pub(crate) const CERT_TOL: f64 = 1e-10;
 
 /// The certificate of a converged vector power iteration (`power::power_vectors`): Q from
 /// the aligned vectors, the eigenvalue of MQ polished from β and a.
@@ -397,7 +399,11 @@ pub(crate) fn from_power(
     pt: &power::PowerPoint,
 ) -> Option<MuLower> {
     let q = power::q_of(s, pt);
-    certify(s, m, &q, c(pt.beta), &pt.a)
+    // A lower bound is one only if I − MΔ is singular: a point whose polished eigenpair does
+    // not certify (two eigenvalues of MQ of nearly equal modulus slow the iteration; a
+    // proptest case returned 1.5236165 > ρ(M) = 1.5236163 with a residual of 4e-7) is not
+    // used, and the callers fall back to their other starts.
+    certify(s, m, &q, c(pt.beta), &pt.a).filter(|l| l.det_check <= CERT_TOL)
 }
 
 /// Start vectors b₀ ∈ ℂ^q for the vector power iteration: an approximate top right singular

@@ -461,10 +461,19 @@ pub(crate) fn upper_from(
         return mixed::mixed_upper(m, s);
     }
     let mut sc = Scaling::identity(s);
+    let mut rounding = 0.0;
     // Single full block: μ = σ̄(M), D = I. Single repeated scalar: μ = ρ(M), reached by the
     // eigenvector scaling D = V⁻¹ (D M D⁻¹ = Λ) when M is diagonalizable.
     if s.len() == 1 && s.blocks()[0].is_repeated() {
         if let Some(a) = eigvec_scaling(m) {
+            // σ̄ of the computed D M D⁻¹ can fall below ρ(M) by the rounding of forming it,
+            // at most about n ε ‖D‖ ‖M‖ ‖D⁻¹‖ (large when M is nearly defective: a proptest
+            // case gave 1.6e-7 relative). It is added to the value so that the returned
+            // number stays an upper bound.
+            let n = m.nrows() as f64;
+            let r = a.clone().try_inverse().map_or(f64::INFINITY, |ai| {
+                4.0 * n * f64::EPSILON * a.norm() * m.norm() * ai.norm()
+            });
             let cand = Scaling {
                 logd: vec![0.0],
                 a: vec![a],
@@ -473,8 +482,9 @@ pub(crate) fn upper_from(
                 .apply(s, m)
                 .map(|x| sigma_max(&x))
                 .unwrap_or(f64::INFINITY);
-            if ok.is_finite() {
+            if ok.is_finite() && r.is_finite() {
                 sc = cand;
+                rounding = r;
             }
         }
     } else if s.len() > 1 {
@@ -505,7 +515,9 @@ pub(crate) fn upper_from(
         }
         sc = Scaling::from_vec(s, &best.1);
     }
-    finish(m, s, &sc)
+    let mut u = finish(m, s, &sc)?;
+    u.value += rounding;
+    Ok(u)
 }
 
 /// Normalizes the scaling (last block's level 1) and evaluates σ̄(D M D_r⁻¹) at it.

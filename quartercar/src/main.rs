@@ -125,7 +125,7 @@ struct SimulateArgs {
     /// Output folder.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Record length [s].
+    /// Record length, in seconds.
     #[arg(long, default_value_t = 300.0)]
     seconds: f64,
     #[command(flatten)]
@@ -142,7 +142,7 @@ struct IdentifyArgs {
     /// Output folder.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Sample rate [Hz] (default: from the t column).
+    /// Sample rate in Hz (default: from the t column).
     #[arg(long, value_name = "HZ")]
     fs: Option<f64>,
     #[command(flatten)]
@@ -169,7 +169,7 @@ struct ValidateArgs {
     /// Output folder.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Length of each validation record [s].
+    /// Length of each validation record, in seconds.
     #[arg(long, default_value_t = 300.0)]
     seconds: f64,
     #[command(flatten)]
