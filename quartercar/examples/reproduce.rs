@@ -41,10 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
 
     // §IV–V: generalized plant (Wr, Wu, Wp, uncertainty), D-K iteration, Hankel reduction.
-    let opts = DesignOptions {
-        dt: 1.0 / rig.config().sim.fs,
-        ..DesignOptions::default()
-    };
+    let opts = DesignOptions::default().at_rate_of(&rig);
     let design = design_controller(&id, &unc, &opts)?;
     for h in &design.figures.history {
         println!(

@@ -326,10 +326,7 @@ fn design(a: &DesignArgs) -> Result<()> {
     let w_ab = model(&models, "W_ab", &a.model)?;
     let w_aw = model(&models, "W_aw", &a.model)?;
     // The controller runs at the rig's sample rate.
-    let opts = DesignOptions {
-        dt: 1.0 / rig.config().sim.fs,
-        ..DesignOptions::default()
-    };
+    let opts = DesignOptions::default().at_rate_of(&rig);
     let d = design_from_models(&g, &w_ab, &w_aw, &opts)?;
     create_dir(&a.out)?;
     let mut out = identified_models(&g, &w_ab, &w_aw);

@@ -143,10 +143,7 @@ pub fn run(
     progress("synthesis");
     let t0 = Instant::now();
     // The controller runs at the rig's sample rate, whatever the options say.
-    let design_opts = DesignOptions {
-        dt: 1.0 / rig.config().sim.fs,
-        ..opts.design.clone()
-    };
+    let design_opts = opts.design.at_rate_of(rig);
     let design = design_controller(&identified, &uncertainty, &design_opts)?;
     timed("synthesis", t0);
 

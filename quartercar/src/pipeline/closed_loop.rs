@@ -14,7 +14,7 @@ use robctl_lti::{Complex64, StateSpace};
 use robctl_sysid::frf::FrfEstimate;
 
 use super::experiment::samples;
-use super::validate::{PassiveValidation, road_to_ab};
+use super::validate::{PassiveValidation, rms, road_to_ab};
 use crate::error::{Error, Result};
 use crate::rig::{Mode, Noise, Rig, RigRecord, road_signal};
 
@@ -85,7 +85,7 @@ pub struct ClosedLoopValidation {
 }
 
 /// `20 log10 |h_k / h_ref,k|` on the common bins, with their frequencies.
-fn ratio_db(h: &FrfEstimate, h_ref: &FrfEstimate) -> Vec<(f64, f64)> {
+pub(super) fn ratio_db(h: &FrfEstimate, h_ref: &FrfEstimate) -> Vec<(f64, f64)> {
     h.freqs_hz
         .iter()
         .zip(h_ref.freqs_hz.iter())
@@ -101,7 +101,7 @@ fn ratio_db(h: &FrfEstimate, h_ref: &FrfEstimate) -> Vec<(f64, f64)> {
 }
 
 /// Mean, min and max of the values whose frequency is in `[lo, hi]`.
-fn band(v: &[(f64, f64)], lo: f64, hi: f64) -> Result<BandDb> {
+pub(super) fn band(v: &[(f64, f64)], lo: f64, hi: f64) -> Result<BandDb> {
     let x: Vec<f64> = v
         .iter()
         .filter(|(f, _)| *f >= lo && *f <= hi)
@@ -143,10 +143,6 @@ fn compare(h_cl: &FrfEstimate, h_ref: &FrfEstimate) -> Result<Comparison> {
             .find(|(f, db)| *f > 2.0 && *f <= 100.0 && *db > 0.0)
             .map(|p| p.0),
     })
-}
-
-fn rms(v: &[f64]) -> f64 {
-    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
 /// The linear loop road → a_b: `g` (inputs `[x_a, i_v]`, outputs `[a_b, a_w]`) closed by

@@ -292,6 +292,25 @@ impl Default for DesignOptions {
     }
 }
 
+impl DesignOptions {
+    /// These options with the controller's sample time set to the rig's (`1/fs`).
+    ///
+    /// # Example
+    /// ```
+    /// use robctl_quartercar::pipeline::DesignOptions;
+    /// use robctl_quartercar::rig::{Rig, RigConfig};
+    /// let rig = Rig::new(RigConfig::default())?;
+    /// assert_eq!(DesignOptions::default().at_rate_of(&rig).dt, 1.0 / rig.config().sim.fs);
+    /// # Ok::<(), robctl_quartercar::Error>(())
+    /// ```
+    pub fn at_rate_of(&self, rig: &crate::rig::Rig) -> Self {
+        DesignOptions {
+            dt: 1.0 / rig.config().sim.fs,
+            ..self.clone()
+        }
+    }
+}
+
 /// Stages 6–7: the generalized plant, D-K iteration, Hankel-norm reduction (smallest order
 /// whose μ_RP is within `mu_tolerance` of the full controller's, closed loop stable) and
 /// Tustin discretization.

@@ -4,9 +4,10 @@
 
 use robctl_sysid::frf::{FrfEstimate, FrfSettings, h1};
 
+use super::closed_loop::{band, ratio_db};
 use super::experiment::samples;
 use super::identify::BLOCK_LEN;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::rig::{Mode, Noise, Rig, RigRecord, passive_sweep, passive_sweep_grid, road_signal};
 
 /// The passive reference damper of the validation (TARGETS.md "Definitions").
@@ -31,7 +32,8 @@ pub struct PassiveValidation {
     pub rms_passive: f64,
 }
 
-fn rms(v: &[f64]) -> f64 {
+/// Root mean square (0 for an empty slice).
+pub(super) fn rms(v: &[f64]) -> f64 {
     (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
@@ -48,21 +50,7 @@ pub(crate) fn attenuation_mean_db(
     lo: f64,
     hi: f64,
 ) -> Result<f64> {
-    let v: Vec<f64> = h
-        .freqs_hz
-        .iter()
-        .zip(h_ref.freqs_hz.iter())
-        .enumerate()
-        .filter(|(_, (f, fr))| *f == *fr && **f >= lo && **f <= hi)
-        .map(|(k, _)| -20.0 * (h.h[k][(0, 0)].norm() / h_ref.h[k][(0, 0)].norm()).log10())
-        .collect();
-    if v.is_empty() {
-        return Err(Error::Argument {
-            what: "attenuation".into(),
-            why: format!("no common FRF bins in {lo}–{hi} Hz"),
-        });
-    }
-    Ok(v.iter().sum::<f64>() / v.len() as f64)
+    Ok(-band(&ratio_db(h, h_ref), lo, hi)?.mean)
 }
 
 /// Runs the passive (c = 1000) and open-loop active (`i_ext = 0`) validations on the road of
@@ -70,7 +58,7 @@ pub(crate) fn attenuation_mean_db(
 /// computes I10–I12.
 ///
 /// # Errors
-/// [`Error::Argument`] for a bad duration; rig and H1 errors.
+/// [`Error::Argument`](crate::Error::Argument) for a bad duration; rig and H1 errors.
 ///
 /// # Example
 /// ```no_run
