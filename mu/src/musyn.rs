@@ -101,6 +101,9 @@ pub struct DkIteration {
     pub d_fitted_bound: f64,
     /// The controller's order.
     pub k_order: usize,
+    /// This iteration's controller (`u = K y`), so a caller can weigh iterates of nearly
+    /// equal μ by a criterion of its own.
+    pub k: StateSpace,
 }
 
 /// The result of [`musyn`].
@@ -268,6 +271,7 @@ fn k_step(
 /// // Never worse than the D = I design, and the best iterate is the one returned.
 /// assert!(r.mu_peak <= r.history[0].mu_peak);
 /// assert_eq!(r.mu_peak, r.history[r.best_iteration].mu_peak);
+/// assert_eq!(r.k, r.history[r.best_iteration].k);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[doc(alias = "dksyn")]
@@ -394,6 +398,7 @@ fn record(iteration: usize, gamma: f64, x: &Iterate, d_fitted_bound: f64) -> DkI
         d_orders: x.dscales.orders.clone(),
         d_fitted_bound,
         k_order: x.k.nx(),
+        k: x.k.clone(),
     }
 }
 

@@ -15,6 +15,7 @@
 //! 7. [`closed_loop_validation`]: the reduced controller on the nonlinear rig, V1–V13.
 
 mod closed_loop;
+mod comfort;
 mod design;
 mod experiment;
 mod identify;
@@ -25,9 +26,10 @@ pub use closed_loop::{
     BandDb, ClosedLoopValidation, Comparison, LinearPrediction, RigClosedLoop, SATURATION_LEVEL,
     closed_loop_on_rig, closed_loop_validation, linear_prediction,
 };
+pub use comfort::{ComfortPrediction, predict_comfort};
 pub use design::{
-    Design, DesignOptions, DesignWeights, ReductionTrial, SynthesisFigures, design_controller,
-    design_from_models, generalized_plant, mu_grid, rp_structure,
+    Design, DesignOptions, DesignWeights, IterateChoice, ReductionTrial, SynthesisFigures,
+    design_controller, design_from_models, generalized_plant, mu_grid, rp_structure,
 };
 pub use experiment::{Seeds, identification_experiment};
 pub use identify::{IdentFigures, Identified, ModeFigure, identify_model, mimo_h1};

@@ -263,6 +263,8 @@ fn set_synthesis(doc: &mut Value, f: &SynthesisFigures) {
     set_num(doc, "synthesis.mu_iter0", f.mu_iter0);
     set_num(doc, "synthesis.mu_best", f.mu_best);
     set(doc, "synthesis.best_iteration", json!(f.best_iteration));
+    set(doc, "synthesis.chosen_iteration", json!(f.chosen_iteration));
+    set_num(doc, "synthesis.mu_chosen", f.mu_chosen);
     set(doc, "synthesis.k_order_full", json!(f.k_order_full));
     set(doc, "synthesis.k_order_reduced", json!(f.k_order_reduced));
     set_num(doc, "synthesis.mu_reduced", f.mu_reduced);
@@ -301,6 +303,22 @@ fn set_synthesis(doc: &mut Value, f: &SynthesisFigures) {
         })
         .collect();
     set(doc, "synthesis.dk_history", Value::Array(hist));
+    let its: Vec<Value> = f
+        .iterates
+        .iter()
+        .map(|c| {
+            let mut v = json!({ "iteration": c.iteration, "eligible": c.eligible });
+            set_num(&mut v, "mu_peak", c.mu_peak);
+            if let Some(p) = &c.prediction {
+                set_num(&mut v, "predicted_rms_ab", p.rms_ab);
+                set_num(&mut v, "predicted_rms_reduction", p.rms_reduction);
+                set_num(&mut v, "predicted_sigma_iv", p.sigma_iv);
+                set_num(&mut v, "predicted_saturation", p.saturation);
+            }
+            v
+        })
+        .collect();
+    set(doc, "synthesis.iterates_weighed", Value::Array(its));
     let red: Vec<Value> = f
         .reduction_tried
         .iter()

@@ -23,6 +23,8 @@ use robctl_lti::{Discretization, StateSpace, append};
 use robctl_mu::{BlockStructure, DkIteration, MuSweep, MusynOptions, mu_sweep, musyn};
 use robctl_reduce::{Order, hankelmr};
 
+use super::SATURATION_LEVEL;
+use super::comfort::{ComfortPrediction, predict_comfort};
 use super::identify::Identified;
 use super::uncertainty::UncertaintyWeights;
 use crate::error::{Error, Result};
@@ -222,15 +224,21 @@ pub struct SynthesisFigures {
     pub mu_best: f64,
     /// The iteration of the best iterate.
     pub best_iteration: usize,
+    /// The iteration whose controller is used (see [`DesignOptions::iterate_mu_tolerance`]).
+    pub chosen_iteration: usize,
+    /// Peak μ_RP of the controller used (`≤ mu_best + iterate_mu_tolerance`).
+    pub mu_chosen: f64,
+    /// Every D-K iterate as the choice weighed it, in iteration order.
+    pub iterates: Vec<IterateChoice>,
     /// S4: order of the full controller.
     pub k_order_full: usize,
     /// S5: order of the reduced controller.
     pub k_order_reduced: usize,
     /// Peak μ_RP with the reduced controller.
     pub mu_reduced: f64,
-    /// S6: `mu_reduced − mu_best`.
+    /// S6: `mu_reduced − mu_chosen` (reduced minus the full controller it approximates).
     pub mu_reduced_minus_full: f64,
-    /// S7: peak robust-stability μ (the two uncertainty blocks), full controller.
+    /// S7: peak robust-stability μ (the two uncertainty blocks), full controller (the one used).
     pub mu_rs: f64,
     /// S7: peak nominal performance `σ̄(M₂₂)` (w_r → [z_P, z_u]), full controller.
     pub nominal_performance: f64,
@@ -242,6 +250,32 @@ pub struct SynthesisFigures {
     pub mu_reduced_pointwise_excess: f64,
     /// Every reduced order tried, in order.
     pub reduction_tried: Vec<ReductionTrial>,
+}
+
+/// One D-K iterate, as the choice of the controller weighed it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterateChoice {
+    /// Its iteration number.
+    pub iteration: usize,
+    /// Its peak μ_RP.
+    pub mu_peak: f64,
+    /// Its predicted comfort on the identified model (`None` if the prediction failed, e.g.
+    /// an unstable nominal loop).
+    pub prediction: Option<ComfortPrediction>,
+    /// Whether it was eligible: μ within the tolerance of the best and the predicted
+    /// saturation within its limit.
+    pub eligible: bool,
+}
+
+/// Index of the eligible iterate with the least predicted RMS a_b, or `best` if none is.
+fn choose_iterate(iterates: &[IterateChoice], best: usize) -> usize {
+    iterates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.eligible)
+        .filter_map(|(i, c)| c.prediction.map(|p| (i, p.rms_ab)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(best, |(i, _)| i)
 }
 
 /// One Hankel-norm approximation of the full controller, as the reduction judged it.
@@ -312,6 +346,23 @@ pub struct DesignOptions {
     /// 1.02–1.05 met every validation band on most seeds at a μ cost of ≤ 0.05 (issue #8
     /// notes the sweep). μ is reported for the controller actually used.
     pub gamma_backoff: f64,
+    /// D-K iterates whose peak μ_RP is within this of the best one's (default 0.05, the
+    /// reduction's S6 budget) are weighed by predicted comfort, when the best μ is below 1:
+    /// the one with the least predicted RMS a_b (identified model, the road of `Wr`'s shape
+    /// with RMS `road_rms`) is used, among the μ-best iterate and those predicted to
+    /// saturate at most `max_predicted_saturation` or as much as the μ-best, whichever is more. μ alone does not rank controllers for comfort: on
+    /// 3 of 14 seeds the μ-best iterate (μ 0.77–0.79) amplified a_b by 5–6 dB over 20–30 Hz
+    /// and cut its RMS on the rig by 17–20 %, while an iterate 0.025–0.031 higher in μ cut it
+    /// by 23–29 % (issue #8 notes).
+    /// 0 keeps the μ-best iterate.
+    pub iterate_mu_tolerance: f64,
+    /// RMS of the road displacement \[m\] for the comfort prediction (default 0.004, the
+    /// shipped rig's `[road] rms`; [`DesignOptions::at_rate_of`] takes the rig's).
+    pub road_rms: f64,
+    /// The largest predicted fraction of time at `|i_v| ≥ 0.999` an iterate may have to be
+    /// weighed (default 0.002: a fifth of TARGETS.md V11's 1 %, since the Gaussian
+    /// prediction ran up to 2× below the rig's count).
+    pub max_predicted_saturation: f64,
 }
 
 impl Default for DesignOptions {
@@ -323,12 +374,16 @@ impl Default for DesignOptions {
             mu_pointwise_tolerance: 0.05,
             max_reduced_order: 16,
             gamma_backoff: 1.03,
+            iterate_mu_tolerance: 0.05,
+            road_rms: 0.004,
+            max_predicted_saturation: 0.002,
         }
     }
 }
 
 impl DesignOptions {
-    /// These options with the controller's sample time set to the rig's (`1/fs`).
+    /// These options with the controller's sample time set to the rig's (`1/fs`) and the
+    /// comfort prediction's road RMS to the rig's road.
     ///
     /// # Example
     /// ```
@@ -341,6 +396,7 @@ impl DesignOptions {
     pub fn at_rate_of(&self, rig: &crate::rig::Rig) -> Self {
         DesignOptions {
             dt: 1.0 / rig.config().sim.fs,
+            road_rms: rig.config().road.rms,
             ..self.clone()
         }
     }
@@ -418,11 +474,50 @@ pub fn design_from_models(
     mo.gamma_backoff = opts.gamma_backoff;
 
     let dk = musyn(&plant, &s, &mo)?;
-    let mu_full = dk.mu_peak;
-    let k_full = dk.k.clone();
+
+    // Among the iterates of nearly the best μ, the one predicted to give the most comfort.
+    let wr = opts.weights.wr()?;
+    let tol = if dk.mu_peak < 1.0 {
+        opts.iterate_mu_tolerance
+    } else {
+        0.0
+    };
+    let predictions: Vec<Option<ComfortPrediction>> = dk
+        .history
+        .iter()
+        .map(|h| predict_comfort(g, &h.k, &wr, opts.road_rms, SATURATION_LEVEL).ok())
+        .collect();
+    // The μ-best iterate is always eligible; another must not be predicted to saturate more
+    // than the limit or the μ-best one, whichever is larger.
+    let sat_limit = predictions[dk.best_iteration].map_or(opts.max_predicted_saturation, |p| {
+        p.saturation.max(opts.max_predicted_saturation)
+    });
+    let iterates: Vec<IterateChoice> = dk
+        .history
+        .iter()
+        .zip(predictions)
+        .map(|(h, prediction)| IterateChoice {
+            iteration: h.iteration,
+            mu_peak: h.mu_peak,
+            prediction,
+            eligible: h.iteration == dk.best_iteration
+                || (h.mu_peak <= dk.mu_peak + tol
+                    && prediction.is_some_and(|p| p.saturation <= sat_limit)),
+        })
+        .collect();
+    let pick = choose_iterate(&iterates, dk.best_iteration);
+    let (k_full, closed_loop, sweep_full) = if pick == dk.best_iteration {
+        (dk.k.clone(), dk.closed_loop.clone(), dk.sweep.clone())
+    } else {
+        let k = dk.history[pick].k.clone();
+        let cl = plant.sys().lft(&k)?;
+        let sw = mu_sweep(&cl, &grid, &s)?;
+        (k, cl, sw)
+    };
+    let mu_full = sweep_full.peak_upper();
 
     // S7: robust stability (the two uncertainty channels) and nominal performance.
-    let m = dk.closed_loop.freqresp(&grid)?;
+    let m = closed_loop.freqresp(&grid)?;
     let rs_s = BlockStructure::new(vec![
         robctl_mu::Block::RepeatedComplex(1),
         robctl_mu::Block::RepeatedComplex(1),
@@ -437,7 +532,7 @@ pub fn design_from_models(
         .fold(0.0, f64::max);
 
     // Stage 7: the smallest Hankel-norm approximation that keeps μ, at the peak and pointwise.
-    let mu_full_at: Vec<f64> = dk.sweep.bounds.iter().map(|b| b.upper).collect();
+    let mu_full_at: Vec<f64> = sweep_full.bounds.iter().map(|b| b.upper).collect();
     let mut tried = Vec::new();
     // (pointwise excess, K, sweep) of the orders meeting the peak test; (peak, K, sweep) of the rest.
     let mut best_peak_ok: Option<(f64, StateSpace, MuSweep)> = None;
@@ -504,8 +599,11 @@ pub fn design_from_models(
     let figures = SynthesisFigures {
         plant_order: plant.nx(),
         mu_iter0: dk.history[0].mu_peak,
-        mu_best: mu_full,
+        mu_best: dk.mu_peak,
         best_iteration: dk.best_iteration,
+        chosen_iteration: dk.history[pick].iteration,
+        mu_chosen: mu_full,
+        iterates,
         k_order_full: k_full.nx(),
         k_order_reduced: k_reduced.nx(),
         mu_reduced,
@@ -522,7 +620,7 @@ pub fn design_from_models(
         k_full,
         k_reduced,
         k_discrete,
-        sweep_full: dk.sweep,
+        sweep_full,
         sweep_reduced,
         figures,
     })
@@ -531,6 +629,38 @@ pub fn design_from_models(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn choice(iteration: usize, rms_ab: f64, eligible: bool) -> IterateChoice {
+        IterateChoice {
+            iteration,
+            mu_peak: 0.8,
+            prediction: Some(ComfortPrediction {
+                rms_ab,
+                rms_ab_open_loop: 1.0,
+                rms_reduction: 1.0 - rms_ab,
+                sigma_iv: 0.2,
+                saturation: 0.0,
+            }),
+            eligible,
+        }
+    }
+
+    #[test]
+    fn the_eligible_iterate_of_least_predicted_rms_is_chosen() {
+        let its = vec![
+            choice(0, 0.1, false), // least RMS, but not eligible (e.g. μ > 1)
+            choice(1, 0.5, true),  // the μ-best
+            choice(2, 0.3, true),
+            choice(3, 0.4, true),
+        ];
+        assert_eq!(choose_iterate(&its, 1), 2);
+        // Nothing else eligible, or no prediction: the μ-best.
+        let mut its = vec![choice(0, 0.1, false), choice(1, 0.5, true)];
+        assert_eq!(choose_iterate(&its, 1), 1);
+        its[1].prediction = None;
+        assert_eq!(choose_iterate(&its, 1), 1);
+        assert_eq!(choose_iterate(&[], 0), 0);
+    }
 
     #[test]
     fn pointwise_excess_is_the_largest_gain_of_the_reduced_curve() {
