@@ -1,11 +1,18 @@
 //! Stage 4: multiplicative output uncertainty of `a_b` and `a_w` (paper §IV; TARGETS.md
 //! "Definitions" and §2, U1–U4).
 //!
-//! `r_i(f) = min(4, max_j |H1_ij/G_ij − 1|)`, raised to `s_i(f) = max_j σ_ij/|G_ij|`, the
-//! H1 estimate's own relative standard deviation, where the data cannot resolve more; its
+//! `r_i(f) = max_j √(max(0, ρ_ij² − s_ij²))` with `ρ_ij = min(4, |H1_ij/G_ij − 1|)` and
+//! `s_ij = σ_ij/|G_ij|`, the H1 estimate's own relative standard deviation: the residual with
+//! the estimate's variance taken out (`E ρ² = e² + s²` for a model error `e` and an unbiased
+//! estimate). It is raised to `s_i(f) = max_j s_ij` where the data cannot resolve more; its
 //! running maximum over ±1/12 decade, and a stable minimum-phase weight fitted to that
 //! envelope in log magnitude with a 6× penalty on under-bounding (order 12 for a_b, 4 for
 //! a_w, as the paper).
+//!
+//! Taking the variance out is ours too. Without it, where the estimate is noisy the realized
+//! residual alone decides: on seed 161 the `i_v → a_b` residual at 0.49 Hz was 1.8 σ
+//! (−0.9 dB against σ/|G| = −6.2 dB), and the weight was above 0 dB there (U1). Where the
+//! residual is well above σ (most of the band) the correction is below 1 dB.
 //!
 //! The `s_i` floor is ours (TARGETS.md's prototype uses the residual alone). The paper's a_b
 //! uncertainty peaks at the lightly damped 12 Hz zero of `G` (§IV): there `|G|` is small, the
@@ -25,6 +32,7 @@
 //! between bins the envelope interpolated linearly in log–log, below the first bin the first
 //! bin's value held (no data says the uncertainty is smaller there).
 
+use nalgebra::DMatrix;
 use num_complex::Complex64;
 use robctl_lti::StateSpace;
 use robctl_sysid::magfit::{MagFit, MagFitMode, MagFitOptions, fit_magnitude};
@@ -85,11 +93,12 @@ pub struct UncertaintyFigures {
 pub struct UncertaintyWeights {
     /// Frequencies of the residuals \[Hz\] (the H1 bins).
     pub freqs_hz: Vec<f64>,
-    /// Residual `min(4, max_j |H1_ij/G_ij − 1|)` per output `[a_b, a_w]`.
+    /// Raw residual `min(4, max_j |H1_ij/G_ij − 1|)` per output `[a_b, a_w]` (before the
+    /// variance is taken out; see the module doc).
     pub residual: [Vec<f64>; 2],
     /// The estimate's relative standard deviation `max_j σ_ij/|G_ij|` per output.
     pub relative_std: [Vec<f64>; 2],
-    /// The ±1/12-decade upper envelope of `max(residual, 2 relative_std)`.
+    /// The ±1/12-decade upper envelope of `max(r_i, relative_std)` (module doc).
     pub envelope: [Vec<f64>; 2],
     /// The fitted weights `[W_Δb, W_Δw]`.
     pub weights: [MagFit; 2],
@@ -205,7 +214,26 @@ pub fn output_uncertainty(id: &Identified) -> Result<UncertaintyWeights> {
     let g = id.fit.tf.frf(&w);
     let resid = relative_residuals(&est.h, &g, CAP, InputCombine::Max)?;
     let sd = relative_std(&est.variance, &g, CAP, InputCombine::Max)?;
-    let r: Vec<Vec<f64>> = resid
+    // Per input j: the residual with the estimate's variance taken out, E|r_ij|² = e_ij² + s_ij².
+    let col = |m: &[DMatrix<Complex64>], j: usize| -> Vec<DMatrix<Complex64>> {
+        m.iter().map(|x| x.columns(j, 1).into_owned()).collect()
+    };
+    let colr = |m: &[DMatrix<f64>], j: usize| -> Vec<DMatrix<f64>> {
+        m.iter().map(|x| x.columns(j, 1).into_owned()).collect()
+    };
+    let mut debiased = vec![vec![0.0f64; w.len()]; 2];
+    for j in 0..2 {
+        let rj = relative_residuals(&col(&est.h, j), &col(&g, j), CAP, InputCombine::Max)?;
+        let sj = relative_std(&colr(&est.variance, j), &col(&g, j), CAP, InputCombine::Max)?;
+        for i in 0..2 {
+            for k in 0..w.len() {
+                let (x, s) = (rj[i][k], sj[i][k]);
+                let e = (x * x - s * s).max(0.0).sqrt();
+                debiased[i][k] = debiased[i][k].max(e);
+            }
+        }
+    }
+    let r: Vec<Vec<f64>> = debiased
         .iter()
         .zip(&sd)
         .map(|(ri, si)| {
