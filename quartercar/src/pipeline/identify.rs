@@ -27,10 +27,6 @@ const FIT_BAND_HZ: (f64, f64) = (0.5, 60.0);
 /// The band of the median relative error I8/I9 (TARGETS.md).
 const ERR_BAND_HZ: (f64, f64) = (0.5, 50.0);
 
-/// Multiple coherence is clipped here before it enters the weight, so a few nearly noise-free
-/// bins do not dominate the fit.
-const COHERENCE_CLIP: f64 = 0.999;
-
 /// A resonance (pole pair) or a lightly damped zero pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModeFigure {
@@ -96,17 +92,23 @@ pub fn mimo_h1(rec: &RigRecord) -> Result<FrfEstimate> {
     Ok(h1(&inputs, &outputs, &settings)?)
 }
 
-/// The fit weight of entry `(i, j)` at one bin: the relative error `|H − G|/|H|` divided by
-/// the H1 estimate's own relative standard deviation, `∝ √((1 − γ²)/γ²)` with `γ²` the
-/// multiple coherence of output `i` (Bendat & Piersol, eq. 9.90). This is the maximum-
-/// likelihood weight `1/σ` written relative, so bins where the estimate is noisy (the
-/// wheel-hop dip of a_b, the noise floor) count less, and bins near the `i_v → a_b` zero,
-/// where |H| is small but the coherence (with both inputs) stays high, count fully.
-fn weight(h: Complex64, coh: f64) -> f64 {
-    let c = coh.clamp(1e-6, COHERENCE_CLIP);
+/// The fit weight of entry `(i, j)` at one bin: `1/|H|`, so the fit minimizes the relative
+/// error `|H − G|/|H|` with every bin counted alike (the relative least squares of
+/// Pintelon & Schoukens, *System Identification*, 2nd ed., §7.2, with unit noise weighting).
+///
+/// The maximum-likelihood weight `1/σ`, here `∝ √(γ²/(1 − γ²))/|H|` with `γ²` the multiple
+/// coherence (Bendat & Piersol, eq. 9.90), was used before. It is optimal when the random
+/// error of the estimate dominates; on this rig the order-6 linear model's structural error
+/// (the damper is nonlinear) dominates wherever the coherence is high, and those bins then
+/// decided the fit, weighted up to 30× over the rest. Over 24 seed triples the body mode came
+/// out at 1.625–1.700 Hz (TARGETS.md I3: 1.5–1.7; linearised rig 1.57 Hz, prototype
+/// 1.543–1.635), and 4 triples missed a figure downstream. With `1/|H|` it is at
+/// 1.573–1.631 Hz and 23 of the 24 meet every figure (the miss is I12, a rig property; issue
+/// #8 notes).
+fn weight(h: Complex64) -> f64 {
     let mag = h.norm();
     if mag > 0.0 && mag.is_finite() {
-        (c / (1.0 - c)).sqrt() / mag
+        1.0 / mag
     } else {
         0.0
     }
@@ -169,7 +171,7 @@ pub fn identify_model(est: FrfEstimate) -> Result<Identified> {
     let h: Vec<DMatrix<Complex64>> = idx.iter().map(|&k| est.h[k].clone()).collect();
     let wt: Vec<DMatrix<f64>> = idx
         .iter()
-        .map(|&k| DMatrix::from_fn(2, 2, |i, j| weight(est.h[k][(i, j)], est.coherence[k][i])))
+        .map(|&k| DMatrix::from_fn(2, 2, |i, j| weight(est.h[k][(i, j)])))
         .collect();
 
     let mut opt = FitOptions::new(6);
