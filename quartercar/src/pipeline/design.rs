@@ -360,8 +360,10 @@ pub struct DesignOptions {
     /// shipped rig's `[road] rms`; [`DesignOptions::at_rate_of`] takes the rig's).
     pub road_rms: f64,
     /// The largest predicted fraction of time at `|i_v| ≥ 0.999` an iterate may have to be
-    /// weighed (default 0.002: a fifth of TARGETS.md V11's 1 %, since the Gaussian
-    /// prediction ran up to 2× below the rig's count).
+    /// weighed (default 0.004: below half of TARGETS.md V11's 1 %, since the Gaussian
+    /// prediction ran up to 2× below the rig's count). Over 34 seed triples 0.002 left V9
+    /// (RMS reduction ≥ 20 %) missed on one more (seed 241: 0.193 against 0.345), and the
+    /// rig's saturation stayed below 0.51 % wherever an iterate other than the μ-best was used.
     pub max_predicted_saturation: f64,
 }
 
@@ -376,7 +378,7 @@ impl Default for DesignOptions {
             gamma_backoff: 1.03,
             iterate_mu_tolerance: 0.05,
             road_rms: 0.004,
-            max_predicted_saturation: 0.002,
+            max_predicted_saturation: 0.004,
         }
     }
 }
