@@ -20,7 +20,11 @@
 //! ORIGINAL plant: `F_l(P, K)` stable and `‖F_l(P, K)‖∞ ≤ γ(1 + verify_rtol)` by
 //! `robctl_lti::hinfnorm_with`; if it fails, γ is raised to γ₀(1 + 2^(k−1)·rtol) (k ≤ 8, then
 //! ×4 per step) and the
-//! controller rebuilt, at most 20 times, then [`Error::Verification`].
+//! controller rebuilt, at most 20 times, then [`Error::Verification`]. A controller that
+//! verifies only in the upper half of the band (`‖F_l‖∞ > γ(1 + verify_rtol/2)`) is kept while
+//! at most two further raises look for one with that margin (an independent recheck of a
+//! near-optimal loop differs at the level of the controller's rounding); of the verified
+//! controllers the one with the smallest `‖F_l‖∞` is returned.
 
 pub(crate) mod controller;
 pub(crate) mod normalize;
@@ -35,6 +39,11 @@ use robctl_lti::{Discretization, StateSpace, TimeBase, hinfnorm_with};
 
 /// How often γ is raised when the verification fails (k = 1..=20, see the module docs).
 const MAX_RAISES: i32 = 20;
+
+/// Further raises tried for a controller with margin when the first verified one sits in the
+/// upper half of the tolerance band (two raises stay within 5·rtol of the bisection's end, so
+/// inside the γ tolerance of a caller who chose `rtol` a tenth of it).
+const EDGE_RAISES: i32 = 2;
 
 /// Options of [`hinfsyn`].
 #[derive(Clone, Debug, PartialEq)]
@@ -366,11 +375,25 @@ fn synthesize(
         }
         (hi, best, (lo, hi))
     };
-    // Controller and verification; raise γ when the check fails.
+    // Controller and verification; raise γ when the check fails. A controller whose verified
+    // norm lies in the upper half of the tolerance band, γ(1 + vtol/2) < ‖F_l‖∞ ≤ γ(1 + vtol),
+    // passes but sits at the edge: an equally valid recomputation of F_l(P, K) (another LFT
+    // formula, another norm routine) differs at the level of the controller's rounding, which
+    // near the optimum is large (hinfsyn_pub_007: ‖F_l‖∞/γ − 1 moved from 1.0e-6 to 1.2e-6
+    // under a rounding-level change of LU; controller entries ~1e8). Such a controller is
+    // kept, and up to EDGE_RAISES further raises are tried (fewer if one verifies with the
+    // margin); of these verified controllers the one with the smallest ‖F_l‖∞, the level a
+    // controller actually achieves, is returned, so the result is never worse than the first.
     let vtol = opts.verify_rtol;
     let gamma0 = gamma;
     let mut last_why = String::new();
+    let mut edge: Option<(i32, HinfSolution)> = None;
     for attempt in 0..=MAX_RAISES {
+        if let Some((a0, _)) = &edge
+            && attempt > a0 + EDGE_RAISES
+        {
+            break;
+        }
         if attempt > 0 {
             // γ₀(1 + rtol·2^(k−1)) for k ≤ 8, then ×4 per step: the first raises stay within a
             // few rtol of the optimum, the last reach 2⁷·4¹²·rtol (≥ 20 % for rtol ≥ 1e-8).
@@ -403,23 +426,40 @@ fn synthesize(
         let (cl, v) = verify(target, &k, gamma, vtol)?;
         match v {
             Ok(norm) => {
+                let at_edge = norm > gamma * (1.0 + 0.5 * vtol);
                 history.push(GammaTrial {
                     gamma,
                     accepted: true,
                     why: format!(
-                        "verified{where_}: F_l(P,K) stable, ‖F_l‖∞ = {norm:.10e} ≤ γ(1+{vtol:.0e})"
+                        "verified{where_}: F_l(P,K) stable, ‖F_l‖∞ = {norm:.10e} ≤ γ(1+{vtol:.0e}){}",
+                        if at_edge && opts.gamma.is_none() && edge.is_none() {
+                            format!(" but > γ(1+{:.0e}): raising γ for margin", 0.5 * vtol)
+                        } else {
+                            String::new()
+                        }
                     ),
                 });
-                return Ok(HinfSolution {
+                let sol = HinfSolution {
                     k,
                     closed_loop: cl,
                     gamma,
                     gamma_bracket: bracket,
                     verified_norm: norm,
-                    x_inf: ric.x,
-                    y_inf: ric.y,
-                    history,
-                });
+                    x_inf: ric.x.clone(),
+                    y_inf: ric.y.clone(),
+                    history: Vec::new(),
+                };
+                if opts.gamma.is_some() || (!at_edge && edge.is_none()) {
+                    return Ok(HinfSolution { history, ..sol });
+                }
+                match &mut edge {
+                    None => edge = Some((attempt, sol)),
+                    Some((_, best)) if norm < best.verified_norm => *best = sol,
+                    Some(_) => {}
+                }
+                if !at_edge {
+                    break;
+                }
             }
             Err(why) => {
                 history.push(GammaTrial {
@@ -433,6 +473,18 @@ fn synthesize(
         if opts.gamma.is_some() {
             break;
         }
+    }
+    if let Some((_, sol)) = edge {
+        history.push(GammaTrial {
+            gamma: sol.gamma,
+            accepted: true,
+            why: format!(
+                "returned: γ = {:.10e}, the smallest verified ‖F_l‖∞ = {:.10e} of the raises \
+                 tried for margin",
+                sol.gamma, sol.verified_norm
+            ),
+        });
+        return Ok(HinfSolution { history, ..sol });
     }
     Err(Error::Verification {
         why: format!(

@@ -195,6 +195,20 @@ pub enum Verdict {
     Fail,
     /// No reference to judge against (`gamma_ref` null); `Row::note` says what we got.
     NoRef,
+    /// Not finished within the per-plant time limit of the full table (the run was stopped).
+    Timeout,
+}
+
+impl Verdict {
+    /// The table's spelling.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "**FAIL**",
+            Verdict::NoRef => "no ref",
+            Verdict::Timeout => "timeout",
+        }
+    }
 }
 
 /// One row of the table.
@@ -364,8 +378,69 @@ pub fn run(r: &Ref) -> Row {
     row
 }
 
+/// One line that carries a row from a worker process to the table (`decode` reads it back):
+/// tab-separated, floats in round-trip form, the note last (tabs and newlines replaced).
+pub fn encode(r: &Row) -> String {
+    let f = |v: Option<f64>| v.map_or("-".to_string(), |g| format!("{g:e}"));
+    format!(
+        "COMPLEIB_ROW\t{}\t{}\t{}\t{}\t{}\t{}",
+        r.name,
+        r.verdict.label(),
+        f(r.gamma),
+        f(r.verified),
+        r.secs,
+        r.note.replace(['\t', '\n'], " ")
+    )
+}
+
+/// The row of `reference` from a line that contains an [`encode`]d row (the test harness may
+/// print its `test … ` prefix on the same line).
+pub fn decode(line: &str, reference: &Ref) -> Option<Row> {
+    let tag = "COMPLEIB_ROW\t";
+    let start = line.find(tag)? + tag.len();
+    let mut it = line[start..].splitn(6, '\t');
+    let name = it.next()?;
+    if name != reference.name {
+        return None;
+    }
+    let verdict = match it.next()? {
+        "pass" => Verdict::Pass,
+        "**FAIL**" => Verdict::Fail,
+        "no ref" => Verdict::NoRef,
+        _ => Verdict::Timeout,
+    };
+    let f = |t: &str| t.parse::<f64>().ok();
+    let gamma = f(it.next()?);
+    let verified = f(it.next()?);
+    let secs = f(it.next()?)?;
+    Some(Row {
+        name: name.to_string(),
+        nx: reference.nx,
+        ref_status: reference.status.clone(),
+        verdict,
+        gamma_ref: reference.gamma_ref,
+        ref_rel_tol: reference.ref_rel_tol,
+        gamma,
+        verified,
+        secs,
+        note: it.next().unwrap_or("").to_string(),
+    })
+}
+
+/// Seven significant digits (the references' precision), in scientific notation outside
+/// `[1e-3, 1e7)`.
 fn fmt_g(v: Option<f64>) -> String {
-    v.map_or("—".into(), |g| format!("{g:.7}"))
+    v.map_or("—".into(), |g| {
+        let a = g.abs();
+        if a == 0.0 {
+            "0".into()
+        } else if !(1e-3..1e7).contains(&a) {
+            format!("{g:.6e}")
+        } else {
+            let digits = (6 - a.log10().floor() as i32).clamp(0, 12) as usize;
+            format!("{g:.digits$}")
+        }
+    })
 }
 
 /// The markdown table (plant, status, reference γ, ours, verified norm, time, note).
@@ -374,14 +449,10 @@ pub fn table(rows: &[Row]) -> String {
         "| plant | nx | reference status | result | γ_ref (tol) | γ (ours) | ‖F_l(P,K)‖∞ on P | time [s] | note |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
-        let verdict = match r.verdict {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "**FAIL**",
-            Verdict::NoRef => "no ref",
-        };
-        let gref = r
-            .gamma_ref
-            .map_or("—".into(), |g| format!("{g:.7} ({:.0e})", r.ref_rel_tol));
+        let verdict = r.verdict.label();
+        let gref = r.gamma_ref.map_or("—".into(), |g| {
+            format!("{} ({:.0e})", fmt_g(Some(g)), r.ref_rel_tol)
+        });
         s.push_str(&format!(
             "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {} |\n",
             r.name,
