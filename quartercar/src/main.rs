@@ -241,7 +241,7 @@ fn reproduce(a: &ReproduceArgs) -> Result<()> {
     })?;
     let doc = to_json(&res);
     let targets = load_targets(TARGETS_PATH).ok();
-    let figures = write_figures(&a.out, &res)?;
+    let figures = write_figures(&a.out, rig.config(), &res)?;
     write_report_with_figures(&a.out, &doc, targets.as_ref(), &figures)?;
     robctl_quartercar::export::write_outputs(&a.out, &res, !a.no_series)?;
     // Figures that miss a band are reported, not an error of the program: exit 0, but the

@@ -67,7 +67,7 @@ fn quick_pipeline_report_is_complete_and_finite() {
     );
 
     // The figures of the run: every file written, with drawn lines, and linked from the report.
-    let figs = write_figures(&dir, &res).unwrap();
+    let figs = write_figures(&dir, rig.config(), &res).unwrap();
     assert_eq!(figs.len(), FIGURES.len());
     write_report_with_figures(&dir, &doc, Some(&targets), &figs).unwrap();
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
