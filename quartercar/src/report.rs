@@ -578,13 +578,16 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<()> {
     })
 }
 
-/// The "Figures" section of `report.md`: one image link per `(file, caption)`, relative to
-/// the report's folder (empty for no figures).
+/// The "Figures" section of `report.md`: per `(file, caption)` an image link relative to the
+/// report's folder, whose alt text is the caption's label (the text before its first `": "`),
+/// and the caption as the paragraph under it (markdown viewers show a paragraph, not an alt
+/// text). Empty for no figures.
 ///
 /// # Example
 /// ```
-/// let md = robctl_quartercar::report::figures_markdown(&[("f.svg".into(), "Fig. 1".into())]);
-/// assert!(md.contains("![Fig. 1](f.svg)"));
+/// let figs = [("f.svg".into(), "Fig. 1: a line".into())];
+/// let md = robctl_quartercar::report::figures_markdown(&figs);
+/// assert!(md.contains("![Fig. 1](f.svg)\n\nFig. 1: a line\n"));
 /// ```
 pub fn figures_markdown(figures: &[(String, String)]) -> String {
     if figures.is_empty() {
@@ -592,9 +595,19 @@ pub fn figures_markdown(figures: &[(String, String)]) -> String {
     }
     let mut s = String::from("\n## Figures\n\n");
     for (file, caption) in figures {
-        s.push_str(&format!("![{caption}]({file})\n\n"));
+        let label = caption
+            .split_once(": ")
+            .map_or(caption.as_str(), |(l, _)| l);
+        s.push_str(&format!("![{label}]({file})\n\n{caption}\n\n"));
     }
     s
+}
+
+/// A `<figure>` with its image and caption (both escaped by the caller).
+fn html_figure(src: &str, alt: &str, caption: &str) -> String {
+    format!(
+        "<figure><img src=\"{src}\" alt=\"{alt}\"><figcaption>{caption}</figcaption></figure>\n"
+    )
 }
 
 /// Escapes `&`, `<`, `>` and `"` for HTML text and attributes.
@@ -658,7 +671,9 @@ fn table_cells(line: &str) -> Vec<String> {
 /// `report.html`: the subset of markdown that [`to_markdown`] and [`figures_markdown`] write
 /// (headings, paragraphs, tables, `![caption](file.svg)` images, inline code and bold)
 /// rendered as one self-contained HTML page; the figures are embedded with `<img>` by their
-/// relative file names, so the page works beside them.
+/// relative file names, so the page works beside them. An image's caption is the paragraph
+/// after it if that paragraph starts with the image's alt text (as [`figures_markdown`]
+/// writes them), else the alt text.
 ///
 /// # Example
 /// ```
@@ -667,12 +682,31 @@ fn table_cells(line: &str) -> Vec<String> {
 /// assert!(html.contains("<h1>Title</h1>") && html.contains("<th>a</th>"));
 /// assert!(html.contains("<td>|G|</td><td>2</td>")); // an escaped `|` stays in its cell
 /// assert!(html.contains("<td><strong>x</strong></td>") && html.contains("<img src=\"f.svg\""));
+/// assert!(html.contains("<figcaption>Fig</figcaption>"));
+/// // The paragraph under an image is its caption when it starts with the alt text.
+/// let html = robctl_quartercar::report::to_html("![Fig. 2](g.svg)\n\nFig. 2: a <map>\n\nmore\n");
+/// assert!(html.contains("alt=\"Fig. 2\"><figcaption>Fig. 2: a &lt;map&gt;</figcaption>"));
+/// assert!(html.contains("<p>more</p>") && !html.contains("<p>Fig. 2"));
 /// ```
 pub fn to_html(markdown: &str) -> String {
     let mut body = String::new();
     let mut in_table = false;
+    // An image waiting for its caption paragraph: (src escaped, alt as written).
+    let mut pending: Option<(String, &str)> = None;
     for line in markdown.lines() {
         let t = line.trim();
+        if let Some((src, alt)) = pending.take() {
+            if t.is_empty() {
+                pending = Some((src, alt));
+                continue;
+            }
+            let esc = html_escape(alt);
+            if t.starts_with(alt) && !t.starts_with("![") {
+                body.push_str(&html_figure(&src, &esc, &html_inline(t)));
+                continue;
+            }
+            body.push_str(&html_figure(&src, &esc, &esc));
+        }
         let is_row = t.starts_with('|');
         if in_table && !is_row {
             body.push_str("</table>\n");
@@ -705,13 +739,14 @@ pub fn to_html(markdown: &str) -> String {
             .and_then(|r| r.strip_suffix(')'))
             .and_then(|r| r.split_once("]("))
         {
-            let (alt, src) = (html_escape(alt), html_escape(src));
-            body.push_str(&format!(
-                "<figure><img src=\"{src}\" alt=\"{alt}\"><figcaption>{alt}</figcaption></figure>\n"
-            ));
+            pending = Some((html_escape(src), alt));
         } else if !t.is_empty() {
             body.push_str(&format!("<p>{}</p>\n", html_inline(t)));
         }
+    }
+    if let Some((src, alt)) = pending {
+        let esc = html_escape(alt);
+        body.push_str(&html_figure(&src, &esc, &esc));
     }
     if in_table {
         body.push_str("</table>\n");
