@@ -18,11 +18,19 @@
 //!
 //! Every subcommand takes `--rig FILE` (a rig TOML instead of the shipped one) and `--quiet`.
 //! Every failure is one line `quartercar: error: …` on stderr and exit code 1.
+//!
+//! Progress goes to stderr, never stdout (other tools read stdout): on a terminal, a spinner
+//! naming the current stage and its elapsed time; otherwise `reproduce` writes one line
+//! `quartercar: stage NAME …` per stage and the other subcommands nothing. `--quiet` silences
+//! both.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 use robctl_quartercar::export::{
     design_models, identified_models, models_document, read_model, read_models_file, write_json,
 };
@@ -178,6 +186,60 @@ struct ValidateArgs {
     common: Common,
 }
 
+/// Progress on stderr: a spinner on a terminal, else (if `lines`) one line per stage, and
+/// nothing with `--quiet`. The spinner is cleared when the value is dropped, so an error
+/// message or the stdout summary never lands in its line.
+struct Progress {
+    bar: Option<ProgressBar>,
+    lines: bool,
+}
+
+impl Progress {
+    /// `quiet`: nothing at all; `lines`: the plain per-stage lines when stderr is not a
+    /// terminal.
+    fn new(quiet: bool, lines: bool) -> Self {
+        if quiet {
+            return Progress {
+                bar: None,
+                lines: false,
+            };
+        }
+        if !std::io::stderr().is_terminal() {
+            return Progress { bar: None, lines };
+        }
+        let bar = ProgressBar::new_spinner();
+        // The template is a constant; should it ever fail to parse, the default spinner
+        // (message only) is still progress.
+        if let Ok(style) = ProgressStyle::with_template("{spinner} quartercar: {msg} [{elapsed}]") {
+            bar.set_style(style);
+        }
+        // 10 redraws a second: smooth, and nothing next to the seconds-long stages.
+        bar.enable_steady_tick(Duration::from_millis(100));
+        Progress {
+            bar: Some(bar),
+            lines: false,
+        }
+    }
+
+    /// Stage `name` starts: the spinner's message and elapsed time restart.
+    fn stage(&self, name: &str) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(format!("stage {name}"));
+            bar.reset_elapsed();
+        } else if self.lines {
+            eprintln!("quartercar: stage {name} …");
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
 /// The rig of `--rig`, or the shipped one.
 fn load_rig(c: &Common) -> Result<Rig> {
     let cfg = match &c.rig {
@@ -234,16 +296,22 @@ fn reproduce(a: &ReproduceArgs) -> Result<()> {
         ..PipelineOptions::default()
     };
     let quiet = a.common.quiet;
-    let res = run(&rig, &opts, |stage| {
-        if !quiet {
-            eprintln!("quartercar: stage {stage} …");
-        }
-    })?;
+    let progress = Progress::new(quiet, true);
+    let res = run(&rig, &opts, |stage| progress.stage(stage))?;
     let doc = to_json(&res);
     let targets = load_targets(TARGETS_PATH).ok();
+    // The writing steps get the spinner only: the plain lines stay those of the pipeline.
+    let step = |name: &str| {
+        if progress.bar.is_some() {
+            progress.stage(name);
+        }
+    };
+    step("figures");
     let figures = write_figures(&a.out, rig.config(), &res)?;
     write_report_with_figures(&a.out, &doc, targets.as_ref(), &figures)?;
+    step("outputs");
     robctl_quartercar::export::write_outputs(&a.out, &res, !a.no_series)?;
+    drop(progress);
     // Figures that miss a band are reported, not an error of the program: exit 0, but the
     // table says MISSED (cargo xtask reproduce is the acceptance gate).
     if !quiet {
@@ -279,10 +347,14 @@ fn reproduce(a: &ReproduceArgs) -> Result<()> {
 
 fn simulate(a: &SimulateArgs) -> Result<()> {
     let rig = load_rig(&a.common)?;
+    let progress = Progress::new(a.common.quiet, false);
+    progress.stage("experiment");
     let rec = identification_experiment(&rig, a.seconds, &a.seeds.seeds())?;
     create_dir(&a.out)?;
     let path = a.out.join("identification.csv");
+    progress.stage("csv");
     rec.write_csv(&path)?;
+    drop(progress);
     if !a.common.quiet {
         println!(
             "{} samples at {} Hz, {:.2} % saturated; wrote {}",
@@ -298,9 +370,16 @@ fn simulate(a: &SimulateArgs) -> Result<()> {
 fn identify(a: &IdentifyArgs) -> Result<()> {
     // The rig is not used, but a bad --rig is reported like everywhere else.
     load_rig(&a.common)?;
+    let progress = Progress::new(a.common.quiet, false);
+    progress.stage("read csv");
     let rec = read_record_csv(&a.data, a.fs)?;
-    let id = identify_model(mimo_h1(&rec)?)?;
+    progress.stage("h1");
+    let est = mimo_h1(&rec)?;
+    progress.stage("fit");
+    let id = identify_model(est)?;
+    progress.stage("uncertainty");
     let unc = output_uncertainty(&id)?;
+    drop(progress);
     create_dir(&a.out)?;
     let models = identified_models(&id.fit.model, &unc.weights[0].sys, &unc.weights[1].sys);
     write_json(&a.out.join("models.json"), &models_document(models))?;
@@ -327,7 +406,10 @@ fn design(a: &DesignArgs) -> Result<()> {
     let w_aw = model(&models, "W_aw", &a.model)?;
     // The controller runs at the rig's sample rate.
     let opts = DesignOptions::default().at_rate_of(&rig);
+    let progress = Progress::new(a.common.quiet, false);
+    progress.stage("synthesis");
     let d = design_from_models(&g, &w_ab, &w_aw, &opts)?;
+    drop(progress);
     create_dir(&a.out)?;
     let mut out = identified_models(&g, &w_ab, &w_aw);
     out.extend(design_models(&opts.weights, &d)?);
@@ -370,7 +452,10 @@ fn validate(a: &ValidateArgs) -> Result<()> {
         _ => None,
     };
     let seeds = a.seeds.seeds();
+    let progress = Progress::new(a.common.quiet, false);
+    progress.stage("validation");
     let pv = passive_validation(&rig, a.seconds, seeds.road, Noise::Seeded(seeds.noise))?;
+    progress.stage("closed_loop");
     let cl = closed_loop_on_rig(
         &rig,
         a.seconds,
@@ -380,9 +465,13 @@ fn validate(a: &ValidateArgs) -> Result<()> {
         &pv,
     )?;
     let lin = match &linear_models {
-        Some((g, k)) => Some(linear_prediction(g, k, &cl)?),
+        Some((g, k)) => {
+            progress.stage("linear prediction");
+            Some(linear_prediction(g, k, &cl)?)
+        }
         None => None,
     };
+    drop(progress);
     create_dir(&a.out)?;
     let doc = validation_json(&pv, &cl, lin.as_ref());
     write_json(&a.out.join("validation.json"), &doc)?;
