@@ -224,8 +224,9 @@ impl Progress {
     /// Stage `name` starts: the spinner's message and elapsed time restart.
     fn stage(&self, name: &str) {
         if let Some(bar) = &self.bar {
-            bar.set_message(format!("stage {name}"));
+            // Elapsed first: set_message redraws, which would show the old stage's time.
             bar.reset_elapsed();
+            bar.set_message(format!("stage {name}"));
         } else if self.lines {
             eprintln!("quartercar: stage {name} …");
         }
