@@ -36,9 +36,9 @@ use robctl_quartercar::export::{
 };
 use robctl_quartercar::figures::write_figures;
 use robctl_quartercar::pipeline::{
-    DesignOptions, PipelineOptions, Seeds, closed_loop_on_rig, design_from_models,
-    identification_experiment, identify_model, linear_prediction, mimo_h1, output_uncertainty,
-    passive_validation, run,
+    DesignOptions, PipelineOptions, Seeds, SynthesisFigures, closed_loop_on_rig,
+    design_from_models, identification_experiment, identify_model, linear_prediction, mimo_h1,
+    output_uncertainty, passive_validation, run,
 };
 use robctl_quartercar::report::{
     TARGETS_PATH, compare, identification_json, load_targets, synthesis_json, to_json,
@@ -335,15 +335,48 @@ fn reproduce(a: &ReproduceArgs) -> Result<()> {
                 }
             }
         }
-        println!(
-            "D-K: {}",
-            doc.pointer("/synthesis/dk_stopped")
-                .and_then(|v| v.as_str())
-                .unwrap_or("?")
-        );
+        print_dk(&res.design.figures);
         println!("wrote {}", a.out.join("report.json").display());
     }
     Ok(())
+}
+
+/// The D-K history, why it stopped, and which iterate's controller is used (stdout).
+fn print_dk(f: &SynthesisFigures) {
+    println!(
+        "D-K iteration (generalized plant of order {}):",
+        f.plant_order
+    );
+    for (h, c) in f.history.iter().zip(&f.iterates) {
+        let pred = c.prediction.map_or(String::new(), |p| {
+            format!(
+                "; predicted RMS a_b −{:.1} %, i_v saturated {:.2} %",
+                100.0 * p.rms_reduction,
+                100.0 * p.saturation
+            )
+        });
+        println!(
+            "  iteration {:>2}: γ = {:.4}, μ peak = {:.4} (lower {:.4}) at {:.2} Hz, \
+             D orders {:?}, K order {}{pred}",
+            h.iteration,
+            h.gamma,
+            h.mu_peak,
+            h.mu_lower_peak,
+            h.mu_peak_freq / (2.0 * std::f64::consts::PI),
+            h.d_orders,
+            h.k_order
+        );
+    }
+    println!("D-K: {}", f.stopped);
+    println!(
+        "using iteration {} (μ {:.4}; the best μ, {:.4}, is iteration {}), reduced {} → {} states",
+        f.chosen_iteration,
+        f.mu_chosen,
+        f.mu_best,
+        f.best_iteration,
+        f.k_order_full,
+        f.k_order_reduced
+    );
 }
 
 fn simulate(a: &SimulateArgs) -> Result<()> {
@@ -418,24 +451,7 @@ fn design(a: &DesignArgs) -> Result<()> {
     let doc = synthesis_json(&d.figures);
     write_json(&a.out.join("synthesis.json"), &doc)?;
     if !a.common.quiet {
-        println!(
-            "D-K iteration (generalized plant of order {}):",
-            d.figures.plant_order
-        );
-        for h in &d.figures.history {
-            println!(
-                "  iteration {:>2}: γ = {:.4}, μ peak = {:.4} (lower {:.4}) at {:.2} Hz, \
-                 D orders {:?}, K order {}",
-                h.iteration,
-                h.gamma,
-                h.mu_peak,
-                h.mu_lower_peak,
-                h.mu_peak_freq / (2.0 * std::f64::consts::PI),
-                h.d_orders,
-                h.k_order
-            );
-        }
-        println!("D-K: {}", d.figures.stopped);
+        print_dk(&d.figures);
         print_targets(&doc);
         println!("wrote {}", a.out.join("models.json").display());
     }

@@ -520,6 +520,20 @@ pub fn to_markdown(report: &Value, targets: Option<&Value>) -> String {
     if let Some(st) = lookup(report, "synthesis.dk_stopped").and_then(Value::as_str) {
         s.push_str(&format!("D-K iteration stopped: {st}.\n\n"));
     }
+    let num = |k: &str| lookup(report, k).and_then(Value::as_f64);
+    if let (Some(c), Some(b), Some(mc), Some(mb)) = (
+        num("synthesis.chosen_iteration"),
+        num("synthesis.best_iteration"),
+        num("synthesis.mu_chosen"),
+        num("synthesis.mu_best"),
+    ) {
+        s.push_str(&format!(
+            "The controller is D-K iteration {c} (μ_RP {mc:.4}; the best, {mb:.4}, is iteration \
+             {b}): of the iterates within 0.05 of the best μ and predicted to saturate i_v no \
+             more than 0.4 % of the time (or than the best), the one with the least RMS body \
+             acceleration predicted on the identified model (`synthesis.iterates_weighed`).\n\n"
+        ));
+    }
     if let Some(seed) = report.get("seed") {
         s.push_str(&format!("Seeds: {seed}\n\n"));
     }
