@@ -161,7 +161,7 @@ pub struct Band {
 /// The x axis of a [`Panel`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum XAxis {
-    /// Logarithmic frequency in Hz, labelled "frequency [Hz]".
+    /// Logarithmic frequency in Hz, labelled "frequency \[Hz\]".
     FrequencyHz,
     /// Linear, with this label (and its unit).
     Linear(String),
