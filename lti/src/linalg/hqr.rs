@@ -463,7 +463,7 @@ fn block_eigs(s: [f64; 4]) -> ([f64; 2], f64) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::linalg::francis_schur;
     use nalgebra::DMatrix;
@@ -475,7 +475,8 @@ mod tests {
     /// with standardized 2×2 blocks (`dlanv2`: equal diagonal, `b·c < 0`) that never touch.
     /// The Francis QR is backward stable: both residuals are `O(n·ε)` relative (Golub & Van
     /// Loan §7.5.6); `c = 20` covers the constants of the reflector and product roundings.
-    fn check_schur(a: &DMatrix<f64>) {
+    /// Shared with the multishift tests.
+    pub(in crate::linalg) fn check_schur(a: &DMatrix<f64>) {
         let n = a.nrows();
         let (q, t) = francis_schur(a).expect("our Francis QR converges");
         let tol = 20.0 * n.max(1) as f64 * f64::EPSILON;
@@ -511,7 +512,7 @@ mod tests {
         }
     }
 
-    fn random(n: usize, seed: u64) -> DMatrix<f64> {
+    pub(in crate::linalg) fn random(n: usize, seed: u64) -> DMatrix<f64> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0))
     }

@@ -521,56 +521,20 @@ fn sweep(
 
 #[cfg(test)]
 mod tests {
-    use crate::linalg::francis_schur;
+    use super::super::hqr::tests::{check_schur, random};
     use nalgebra::DMatrix;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     /// Backward error, orthogonality and shape of the Schur form on the multishift path
-    /// (n ≥ MIN_ORDER). The Francis QR with AED is backward stable, `O(n·ε)` relative
-    /// (Braman–Byers–Mathias); `c = 20` as in the double-shift tests.
+    /// (n ≥ MIN_ORDER), by the double-shift tests' check: the Francis QR with AED is backward
+    /// stable too, `O(n·ε)` relative (Braman–Byers–Mathias).
     fn check(a: &DMatrix<f64>) {
-        let n = a.nrows();
         assert!(
-            n >= super::MIN_ORDER,
+            a.nrows() >= super::MIN_ORDER,
             "the test must reach the multishift path"
         );
-        let (q, t) = francis_schur(a).expect("converges");
-        let tol = 20.0 * n as f64 * f64::EPSILON;
-        let back = (&q * &t * q.transpose() - a).norm() / a.norm().max(f64::MIN_POSITIVE);
-        let orth = (q.transpose() * &q - DMatrix::identity(n, n)).norm();
-        assert!(
-            back <= tol,
-            "n = {n}: backward error {back:.2e} > {tol:.2e}"
-        );
-        assert!(orth <= tol, "n = {n}: ‖QᵀQ − I‖ = {orth:.2e} > {tol:.2e}");
-        for j in 0..n {
-            for i in j + 2..n {
-                assert_eq!(t[(i, j)], 0.0, "T({i},{j}) below the subdiagonal");
-            }
-        }
-        for i in 0..n - 1 {
-            if t[(i + 1, i)] != 0.0 {
-                assert!(
-                    i + 2 >= n || t[(i + 2, i + 1)] == 0.0,
-                    "blocks touch at {i}"
-                );
-                assert_eq!(
-                    t[(i, i)],
-                    t[(i + 1, i + 1)],
-                    "block at {i} not standardized"
-                );
-                assert!(
-                    t[(i, i + 1)] * t[(i + 1, i)] < 0.0,
-                    "block at {i}: real pair"
-                );
-            }
-        }
-    }
-
-    fn random(n: usize, seed: u64) -> DMatrix<f64> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0))
+        check_schur(a);
     }
 
     #[test]

@@ -108,18 +108,15 @@ pub fn predict_comfort(
         .collect();
     let w: Vec<f64> = f.iter().map(|x| 2.0 * PI * x).collect();
     let s = road_psd(wr, &f, road_rms)?;
-    // x_a → a_b closed: P has outputs [a_b; (a_b, a_w) to K] and inputs [x_a; i_v from K].
-    let p = g.select(&[0, 0, 1], &[0, 1])?;
-    let cl = p.lft(k)?;
-    if !cl.is_stable()? {
+    // x_a → (a_b, a_w) closed: P has outputs [(a_b, a_w); (a_b, a_w) to K] and inputs
+    // [x_a; i_v from K]; a_b is the first output, i_v = K y at each frequency.
+    let y_cl = g.select(&[0, 1, 0, 1], &[0, 1])?.lft(k)?;
+    if !y_cl.is_stable()? {
         return Err(Error::Argument {
             what: "comfort prediction".into(),
             why: "the linear closed loop (identified G, K) is not stable".into(),
         });
     }
-    // x_a → (a_b, a_w) closed, for i_v = K y at each frequency.
-    let y_cl = g.select(&[0, 1, 0, 1], &[0, 1])?.lft(k)?;
-    let t_ab = cl.freqresp(&w)?;
     let t_y = y_cl.freqresp(&w)?;
     let t_k = k.freqresp(&w)?;
     let t_ol = g.select(&[0], &[0])?.freqresp(&w)?;
@@ -127,9 +124,9 @@ pub fn predict_comfort(
     let mut ab_ol = Vec::with_capacity(f.len());
     let mut iv = Vec::with_capacity(f.len());
     for i in 0..f.len() {
-        ab.push(t_ab.responses()[i][(0, 0)].norm_sqr() * s[i]);
-        ab_ol.push(t_ol.responses()[i][(0, 0)].norm_sqr() * s[i]);
         let y = &t_y.responses()[i];
+        ab.push(y[(0, 0)].norm_sqr() * s[i]);
+        ab_ol.push(t_ol.responses()[i][(0, 0)].norm_sqr() * s[i]);
         let kk = &t_k.responses()[i];
         iv.push((kk[(0, 0)] * y[(0, 0)] + kk[(0, 1)] * y[(1, 0)]).norm_sqr() * s[i]);
     }
