@@ -15,7 +15,8 @@
 //! Steps: (1) assumptions A1–A4 ([`check_assumptions`](crate::check_assumptions));
 //! (2) normalization `D12 = [0; I]`, `D21 = [0 I]` (SB10PD); (3) `D22` set aside for the loop
 //! shift; (4) γ bracket: lower end `max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ])` (no controller can
-//! beat it), upper end by doubling, then bisection to relative width `rtol`; (5) the central
+//! beat it), upper end by steps of ×4, then bisection accelerated by the existence conditions'
+//! margins (`search`) to relative width `rtol`; (5) the central
 //! controller at the feasible end; (6) loop shift and unscaling; (7) verification on the
 //! ORIGINAL plant: `F_l(P, K)` stable and `‖F_l(P, K)‖∞ ≤ γ(1 + verify_rtol)` by
 //! `robctl_lti::hinfnorm_with`; if it fails, γ is raised to γ₀(1 + 2^(k−1)·rtol) (k ≤ 8, then
@@ -29,6 +30,7 @@
 pub(crate) mod controller;
 pub(crate) mod normalize;
 mod riccati;
+mod search;
 mod sign;
 
 use crate::assumptions::{AssumptionOptions, check_assumptions};
@@ -55,7 +57,7 @@ pub struct HinfOptions {
     pub gamma: Option<f64>,
     /// Optional lower end of the search range (raised to the `D11` bound if below it).
     pub gamma_min: Option<f64>,
-    /// Optional upper end of the search range (default: found by doubling).
+    /// Optional upper end of the search range (default: found by steps of ×4).
     pub gamma_max: Option<f64>,
     /// Relative tolerance of the `X∞ ≥ 0`, `Y∞ ≥ 0` tests: `λ_min ≥ −psd_tol·max(1, ‖X‖)`.
     /// Default `1e-9`.
@@ -271,8 +273,10 @@ fn synthesize(
     };
     let n = normalize::normalize(p)?;
     let mut history = Vec::new();
-    let test = |g: f64, history: &mut Vec<GammaTrial>| -> Result<Option<riccati::Riccatis>> {
-        let r = riccati::riccatis(&n, g, opts.psd_tol)?;
+    let test = |g: f64,
+                history: &mut Vec<GammaTrial>|
+     -> Result<(Option<riccati::Riccatis>, search::Margins)> {
+        let (r, margins) = riccati::riccatis(&n, g, opts.psd_tol)?;
         let (accepted, why) = match &r {
             Ok(r) => (
                 true,
@@ -285,11 +289,11 @@ fn synthesize(
             accepted,
             why,
         });
-        Ok(r.ok())
+        Ok((r.ok(), margins))
     };
     let gd = riccati::gamma_d11(&n);
     let (mut gamma, mut ric, bracket) = if let Some(g) = opts.gamma {
-        match test(g, &mut history)? {
+        match test(g, &mut history)?.0 {
             Some(r) => (g, r, (g, g)),
             None => {
                 return Err(Error::Infeasible {
@@ -308,71 +312,59 @@ fn synthesize(
             gd
         };
         let mut lo = gd_start.max(opts.gamma_min.unwrap_or(0.0));
-        // Upper end: the given one or doubling from a scale-aware start.
+        // Upper end: the given one or steps of ×4 from a scale-aware start.
         let mut hi = opts
             .gamma_max
             .unwrap_or(if lo > 0.0 { 2.0 * lo } else { 1.0 })
             .max(lo * (1.0 + opts.rtol));
         let mut best = None;
-        for _ in 0..80 {
-            if let Some(r) = test(hi, &mut history)? {
-                best = Some(r);
+        // ×4 per step (40 steps span the 2⁸⁰ of the former doubling with half the trials; the
+        // wider bracket costs the margin-guided search below about one trial).
+        for _ in 0..40 {
+            if let (Some(r), m) = test(hi, &mut history)? {
+                best = Some((r, m));
                 break;
             }
             if opts.gamma_max.is_some() {
                 break;
             }
             lo = hi;
-            hi *= 2.0;
+            hi *= 4.0;
         }
-        let Some(mut best) = best else {
+        let Some((mut best, margins)) = best else {
             return Err(Error::Infeasible {
                 why: format!(
-                    "no γ ≤ {hi:.6e} meets the existence conditions (first, γ = {:.6e}: {}; last: {})",
+                    "no γ ≤ {:.6e} meets the existence conditions (first, γ = {:.6e}: {}; last: {})",
+                    history.last().map_or(hi, |t| t.gamma),
                     history.first().map_or(0.0, |t| t.gamma),
                     history.first().map_or("", |t| t.why.as_str()),
                     history.last().map_or("", |t| t.why.as_str())
                 ),
             });
         };
-        // With no positive lower end yet, halve until infeasible (γ_opt may be tiny). Stop at
-        // 1e-6 of the first feasible γ: below it γ⁻² ≳ 1e12 swamps the Hamiltonians and the
-        // existence test is no longer meaningful in double precision (the returned γ is then
-        // a verified upper bound of a γ_opt that is ≈ 0 at this scale).
-        let mut floor_hit = false;
-        if lo == 0.0 {
-            let first_feasible = hi;
-            let mut g = hi * 0.5;
-            loop {
-                match test(g, &mut history)? {
-                    Some(r) if g > 1e-6 * first_feasible => {
-                        best = r;
-                        hi = g;
-                        g *= 0.5;
-                    }
-                    Some(r) => {
-                        best = r;
-                        hi = g;
-                        floor_hit = true;
-                        break;
-                    }
-                    None => {
-                        lo = g;
-                        break;
-                    }
-                }
+        // Bracket to relative width rtol ([`search`]: bisection accelerated by the margins'
+        // secants). With no positive lower end yet, the first steps halve γ (γ_opt may be
+        // tiny); they stop at 1e-6 of the first feasible γ: below it γ⁻² ≳ 1e12 swamps the
+        // Hamiltonians and the existence test is no longer meaningful in double precision
+        // (the returned γ is then a verified upper bound of a γ_opt that is ≈ 0 at this
+        // scale).
+        let first_feasible = hi;
+        let mut search = search::Search::new(lo, hi, opts.rtol, vec![(hi, margins)]);
+        while !search.done() {
+            let (lo, hi) = search.bracket();
+            if lo == 0.0 && hi <= 1e-6 * first_feasible {
+                break;
             }
-        }
-        while !floor_hit && hi - lo > opts.rtol * hi {
-            let mid = 0.5 * (lo + hi);
-            match test(mid, &mut history)? {
-                Some(r) => {
-                    best = r;
-                    hi = mid;
-                }
-                None => lo = mid,
+            let g = search.next();
+            let (r, m) = test(g, &mut history)?;
+            let feasible = r.is_some();
+            if let Some(r) = r {
+                // A feasible trial is the new upper end (the search only tests inside it).
+                best = r;
             }
+            search.record(g, feasible, m);
         }
+        let (lo, hi) = search.bracket();
         (hi, best, (lo, hi))
     };
     // Controller and verification; raise γ when the check fails. A controller whose verified
@@ -403,7 +395,7 @@ fn synthesize(
                 128.0 * 4f64.powi(attempt - 8)
             };
             gamma = gamma0 * (1.0 + opts.rtol * step);
-            match test(gamma, &mut history)? {
+            match test(gamma, &mut history)?.0 {
                 Some(r) => ric = r,
                 None => continue,
             }

@@ -83,6 +83,33 @@ pub enum Error {
         /// Why none exists, with the offending value where there is one.
         why: String,
     },
+    /// A Riccati equation has no stabilizing solution because its Hamiltonian (CARE) or the
+    /// Cayley image of its symplectic pencil (DARE) has an eigenvalue on the stability
+    /// boundary, or too close to it to tell. `distance` and `rounding` are measured on the
+    /// matrix whose Schur form was computed: `distance ≤ rounding` means "on the boundary to
+    /// working precision"; `rounding < distance` means the eigenvalue is off it, but by less
+    /// than the `10√ε·|μ|` by which rounding splits a true boundary pair, so the Schur method
+    /// cannot decide (a method that decides by convergence, e.g. the matrix sign function,
+    /// may still find the solution).
+    #[error(
+        "{what} has no stabilizing solution: eigenvalue {} lies on the {boundary} (distance          {distance:.1e}; rounding level {rounding:.1e}, √ε band {band:.1e})",
+        fmt_complex(*eigenvalue)
+    )]
+    OnBoundary {
+        /// Which equation (`"CARE"`, `"DARE"`).
+        what: String,
+        /// `"imaginary axis"` or `"unit circle"`.
+        boundary: String,
+        /// The offending eigenvalue, as the user's equation sees it (for the DARE: of the
+        /// symplectic pencil).
+        eigenvalue: num_complex::Complex64,
+        /// `|Re μ|` of the computed eigenvalue `μ` of the Schur-reduced matrix.
+        distance: f64,
+        /// The rounding level `10·2n·ε·‖H‖` of that matrix.
+        rounding: f64,
+        /// The √ε band `10√ε·|μ|` within which a split pair is taken as one on the boundary.
+        band: f64,
+    },
     /// An iterative method stopped before it converged.
     #[error("{routine} did not converge in {iterations} iterations")]
     NoConvergence {

@@ -266,8 +266,9 @@ fn sym(x: DMatrix<f64>) -> DMatrix<f64> {
 ///
 /// # Errors
 /// Shape/finiteness errors; [`Error::Argument`] when `Q` or `R` is not symmetric;
-/// [`Error::Singular`] when `R` is singular; [`Error::NoSolution`] when `H` has eigenvalues
-/// on the imaginary axis (the value is given), `U₁` is singular, or `A − BK` is not stable.
+/// [`Error::Singular`] when `R` is singular; [`Error::OnBoundary`] when `H` has an
+/// eigenvalue on the imaginary axis or too close to it to tell (the value and its distance
+/// are given); [`Error::NoSolution`] when `U₁` is singular or `A − BK` is not stable.
 ///
 /// # Example
 /// ```
@@ -379,7 +380,7 @@ pub fn care(
 /// `(A − BK)ᵀΔ(A − BK) − Δ + 𝓡(X) = 0` refine `X`.
 ///
 /// # Errors
-/// As [`care`]; [`Error::NoSolution`] names an eigenvalue of the pencil on the unit circle.
+/// As [`care`]; [`Error::OnBoundary`] names an eigenvalue of the pencil on the unit circle.
 /// `R` must be nonsingular (the extended pencil of SLICOT `SB02OD` for singular `R` is not
 /// implemented: [`Error::Singular`]).
 ///
@@ -549,12 +550,29 @@ mod tests {
         let q = DMatrix::zeros(2, 2);
         let r = DMatrix::identity(1, 1);
         match care(&a, &b, &q, &r, &CareOptions::default()) {
-            Err(Error::NoSolution { why, .. }) => assert!(why.contains("imaginary axis"), "{why}"),
+            Err(Error::OnBoundary {
+                boundary,
+                eigenvalue,
+                distance,
+                rounding,
+                ..
+            }) => {
+                assert_eq!(boundary, "imaginary axis");
+                assert!((eigenvalue.im.abs() - 1.0).abs() < 1e-12, "{eigenvalue}");
+                assert!(distance <= rounding, "{distance:e} > {rounding:e}");
+            }
             other => panic!("{other:?}"),
         }
         let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
         match dare(&a, &b, &q, &r, &CareOptions::default()) {
-            Err(Error::NoSolution { why, .. }) => assert!(why.contains("unit circle"), "{why}"),
+            Err(Error::OnBoundary {
+                boundary,
+                eigenvalue,
+                ..
+            }) => {
+                assert_eq!(boundary, "unit circle");
+                assert!((eigenvalue.norm() - 1.0).abs() < 1e-12, "{eigenvalue}");
+            }
             other => panic!("{other:?}"),
         }
     }

@@ -193,7 +193,9 @@ fn carex_2_5_hamiltonian_eigenvalues_on_the_axis() {
     // Default ε = 0: eigenvalues ±i on the imaginary axis, no stabilizing solution.
     let (a, b, q) = ex(0.0);
     match care(&a, &b, &q, &dmatrix![1.0], &CareOptions::default()) {
-        Err(Error::NoSolution { why, .. }) => assert!(why.contains("imaginary axis"), "{why}"),
+        Err(e @ Error::OnBoundary { .. }) => {
+            assert!(e.to_string().contains("imaginary axis"), "{e}")
+        }
         other => panic!("CAREX 2.5 (ε = 0) must fail clearly: {other:?}"),
     }
     // For ε > 0, X = [2 1; 1 1] is stabilizing (closed-loop poles −ε ± i); indefinite Q.

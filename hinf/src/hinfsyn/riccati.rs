@@ -12,9 +12,11 @@
 //! `X∞ ≥ 0`, `Y∞ ≥ 0` exist and `ρ(X∞Y∞) < γ²`.
 
 use super::normalize::Normalized;
+use super::search::Margins;
 use super::sign::care_sign;
 use crate::error::Result;
 use nalgebra::DMatrix;
+use num_complex::Complex64;
 use robctl_lti::{CareOptions, care, linalg::eigvals};
 
 /// `X∞`, `Y∞` and the gains `F = −R⁻¹(D1•ᵀC1 + BᵀX∞)`, `L = −(B1D•1ᵀ + Y∞Cᵀ)R̃⁻¹`.
@@ -65,6 +67,9 @@ fn min_sym_eig(x: &DMatrix<f64>) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// A CARE's `(X, K, eig(A − BK))`.
+type Care = (DMatrix<f64>, DMatrix<f64>, Vec<Complex64>);
+
 /// `care`, retried in rotated state coordinates when the Schur iteration does not converge
 /// (seen on random 3-state plants: the Francis QR of `robctl-lti` stalls on some
 /// Hamiltonians), and then by the matrix sign function ([`super::sign`], which needs no QR;
@@ -79,18 +84,26 @@ fn care_retry(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
     opts: &CareOptions,
-) -> std::result::Result<(DMatrix<f64>, DMatrix<f64>), String> {
+) -> std::result::Result<Care, String> {
     let first = match care(a, b, q, r, opts) {
-        Ok(sol) => return Ok((sol.x, sol.k)),
+        Ok(sol) => return Ok((sol.x, sol.k, sol.closed_loop_poles)),
         Err(e @ robctl_lti::Error::NoConvergence { .. }) if a.nrows() > 1 => e,
         // `care` calls an eigenvalue "on the axis" when |Re μ| < 10√ε·|μ| (rounding splits
         // a true axis pair by O(√ε)); a lightly damped, nearly uncontrollable mode (COMPleib
         // EB4: −1e-5 ± 100j) is off the axis yet within that band. The sign iteration decides
-        // by convergence instead (it stalls on a true axis eigenvalue).
-        Err(e @ robctl_lti::Error::NoSolution { .. })
-            if e.to_string().contains("imaginary axis") =>
-        {
-            return sign_checked(a, b, q, r, opts, &e.to_string());
+        // by convergence instead. It is not tried when |Re μ| is at the rounding level of
+        // ‖H‖: that eigenvalue is on the axis to working precision, and the iteration would
+        // only stall on it (100 inversions of the 2n×2n Hamiltonian: most of the time of a
+        // γ-iteration whose optimum is set by the Hamiltonian's own condition).
+        Err(
+            e @ robctl_lti::Error::OnBoundary {
+                distance, rounding, ..
+            },
+        ) => {
+            if distance > rounding {
+                return sign_checked(a, b, q, r, opts, &e.to_string());
+            }
+            return Err(e.to_string());
         }
         Err(e) => return Err(e.to_string()),
     };
@@ -102,7 +115,7 @@ fn care_retry(
         ..opts.clone()
     };
     match care(&(&h * a * &h), &(&h * b), &(&h * q * &h), r, &o) {
-        Ok(sol) => return Ok((&h * &sol.x * &h, &sol.k * &h)),
+        Ok(sol) => return Ok((&h * &sol.x * &h, &sol.k * &h, sol.closed_loop_poles)),
         Err(robctl_lti::Error::NoConvergence { .. }) => {}
         Err(e) => return Err(e.to_string()),
     }
@@ -118,7 +131,7 @@ fn sign_checked(
     r: &DMatrix<f64>,
     opts: &CareOptions,
     first: &str,
-) -> std::result::Result<(DMatrix<f64>, DMatrix<f64>), String> {
+) -> std::result::Result<Care, String> {
     let (x, k) = care_sign(a, b, q, r, opts.s.as_ref())
         .map_err(|why| format!("{first}; sign-function fallback: {why}"))?;
     // Accept only a clearly stabilizing solution with a small residual: near a γ where
@@ -147,25 +160,36 @@ fn sign_checked(
             "{first}; sign-function fallback: relative residual {res:.1e} > 1e-8"
         ));
     }
-    Ok((x, k))
+    Ok((x, k, poles))
 }
 
-/// Runs the test; `Ok(Err(reason))` when γ is infeasible (the reason names the condition).
+/// `(min |Re λ|)²` over the closed-loop eigenvalues of a CARE: the squared distance of the
+/// Hamiltonian's spectrum from the imaginary axis (the margin of [`Margins::hx`]).
+fn axis_margin(poles: &[Complex64]) -> Option<f64> {
+    poles.iter().map(|z| z.re * z.re).reduce(f64::min)
+}
+
+/// Runs the test at γ: `(Ok(Riccatis) or Err(reason naming the condition), margins)`; the
+/// margins are those of the conditions that could be evaluated (see [`Margins`]).
 pub(crate) fn riccatis(
     n: &Normalized,
     gamma: f64,
     psd_tol: f64,
-) -> Result<std::result::Result<Riccatis, String>> {
+) -> Result<(std::result::Result<Riccatis, String>, Margins)> {
+    let mut margins = Margins::default();
     let gd = gamma_d11(n);
     if gamma <= gd {
-        return Ok(Err(format!(
-            "γ = {gamma:.10e} ≤ max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) = {gd:.10e}"
-        )));
+        return Ok((
+            Err(format!(
+                "γ = {gamma:.10e} ≤ max(σ̄[D1111 D1112], σ̄[D1111ᵀ D1121ᵀ]) = {gd:.10e}"
+            )),
+            margins,
+        ));
     }
     let g2 = gamma * gamma;
     let (nw, nz) = (n.nw(), n.nz());
     let opts = CareOptions::default();
-    // X∞ (ZDG eq. 17.?; Glover–Doyle Thm 3).
+    // X∞ (Glover–Doyle Thm 3; ZDG Thm 17.11).
     let d1dot = hstack(&n.d11, &n.d12());
     let mut r = d1dot.transpose() * &d1dot;
     for i in 0..nw {
@@ -179,8 +203,14 @@ pub(crate) fn riccatis(
     };
     let x = match care_retry(&n.a, &b, &qx, &r, &opts_x) {
         Ok(s) => s,
-        Err(e) => return Ok(Err(format!("X∞ Riccati has no stabilizing solution ({e})"))),
+        Err(e) => {
+            return Ok((
+                Err(format!("X∞ Riccati has no stabilizing solution ({e})")),
+                margins,
+            ));
+        }
     };
+    margins.hx = axis_margin(&x.2);
     // Y∞, the dual.
     let ddot1 = vstack(&n.d11, &n.d21());
     let mut rt = &ddot1 * ddot1.transpose();
@@ -195,18 +225,32 @@ pub(crate) fn riccatis(
     };
     let y = match care_retry(&n.a.transpose(), &c.transpose(), &qy, &rt, &opts_y) {
         Ok(s) => s,
-        Err(e) => return Ok(Err(format!("Y∞ Riccati has no stabilizing solution ({e})"))),
+        Err(e) => {
+            return Ok((
+                Err(format!("Y∞ Riccati has no stabilizing solution ({e})")),
+                margins,
+            ));
+        }
     };
+    margins.hy = axis_margin(&y.2);
+    // An indefinite X∞ or Y∞ fails a condition whose margin is not tracked: its trial keeps no
+    // margins (the Hamiltonians' there would extrapolate to a threshold below it).
     let (xm, ym) = (min_sym_eig(&x.0), min_sym_eig(&y.0));
     if xm < -psd_tol * x.0.norm().max(1.0) {
-        return Ok(Err(format!(
-            "X∞ is not positive semidefinite (λ_min = {xm:.3e})"
-        )));
+        return Ok((
+            Err(format!(
+                "X∞ is not positive semidefinite (λ_min = {xm:.3e})"
+            )),
+            Margins::default(),
+        ));
     }
     if ym < -psd_tol * y.0.norm().max(1.0) {
-        return Ok(Err(format!(
-            "Y∞ is not positive semidefinite (λ_min = {ym:.3e})"
-        )));
+        return Ok((
+            Err(format!(
+                "Y∞ is not positive semidefinite (λ_min = {ym:.3e})"
+            )),
+            Margins::default(),
+        ));
     }
     let xy = &x.0 * &y.0;
     let rho = if xy.is_empty() {
@@ -214,14 +258,21 @@ pub(crate) fn riccatis(
     } else {
         eigvals(&xy)?.iter().map(|v| v.norm()).fold(0.0, f64::max)
     };
+    margins.coupling = Some(1.0 - rho / g2);
     if rho >= g2 {
-        return Ok(Err(format!("ρ(X∞Y∞) = {rho:.10e} ≥ γ² = {g2:.10e}")));
+        return Ok((
+            Err(format!("ρ(X∞Y∞) = {rho:.10e} ≥ γ² = {g2:.10e}")),
+            margins,
+        ));
     }
-    Ok(Ok(Riccatis {
-        f: -x.1,
-        l: -y.1.transpose(),
-        x: x.0,
-        y: y.0,
-        rho,
-    }))
+    Ok((
+        Ok(Riccatis {
+            f: -x.1,
+            l: -y.1.transpose(),
+            x: x.0,
+            y: y.0,
+            rho,
+        }),
+        margins,
+    ))
 }

@@ -48,13 +48,13 @@ pub(crate) fn riccati_from_subspace(
         .filter(|z| on_axis(z))
         .min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))
     {
-        return Err(Error::NoSolution {
+        return Err(Error::OnBoundary {
             what: what.into(),
-            which: "stabilizing".into(),
-            why: format!(
-                "eigenvalue {} lies on the {boundary} (to working precision {tol_axis:.1e})",
-                fmt_complex(map_back(*z))
-            ),
+            boundary: boundary.into(),
+            eigenvalue: map_back(*z),
+            distance: z.re.abs(),
+            rounding: tol_axis,
+            band: 10.0 * f64::EPSILON.sqrt() * z.norm(),
         });
     }
     let k = s.reorder_by(|z| z.re < 0.0)?;
