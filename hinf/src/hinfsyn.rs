@@ -273,10 +273,14 @@ fn synthesize(
     };
     let n = normalize::normalize(p)?;
     let mut history = Vec::new();
+    let y_failed_last = std::cell::Cell::new(false);
     let test = |g: f64,
                 history: &mut Vec<GammaTrial>|
      -> Result<(Option<riccati::Riccatis>, search::Margins)> {
-        let (r, margins) = riccati::riccatis(&n, g, opts.psd_tol)?;
+        let (r, margins) = riccati::riccatis(&n, g, opts.psd_tol, y_failed_last.get())?;
+        if let Err(why) = &r {
+            y_failed_last.set(why.starts_with("Y∞ Riccati"));
+        }
         let (accepted, why) = match &r {
             Ok(r) => (
                 true,

@@ -170,11 +170,13 @@ fn axis_margin(poles: &[Complex64]) -> Option<f64> {
 }
 
 /// Runs the test at γ: `(Ok(Riccatis) or Err(reason naming the condition), margins)`; the
-/// margins are those of the conditions that could be evaluated (see [`Margins`]).
+/// margins are those of the conditions that could be evaluated (see [`Margins`]). With
+/// `y_first` the `Y∞` Riccati is solved before `X∞` (same outcome, other order of work).
 pub(crate) fn riccatis(
     n: &Normalized,
     gamma: f64,
     psd_tol: f64,
+    y_first: bool,
 ) -> Result<(std::result::Result<Riccatis, String>, Margins)> {
     let mut margins = Margins::default();
     let gd = gamma_d11(n);
@@ -201,16 +203,6 @@ pub(crate) fn riccatis(
         s: Some(n.c1.transpose() * &d1dot),
         ..opts.clone()
     };
-    let x = match care_retry(&n.a, &b, &qx, &r, &opts_x) {
-        Ok(s) => s,
-        Err(e) => {
-            return Ok((
-                Err(format!("X∞ Riccati has no stabilizing solution ({e})")),
-                margins,
-            ));
-        }
-    };
-    margins.hx = axis_margin(&x.2);
     // Y∞, the dual.
     let ddot1 = vstack(&n.d11, &n.d21());
     let mut rt = &ddot1 * ddot1.transpose();
@@ -223,16 +215,41 @@ pub(crate) fn riccatis(
         s: Some(&n.b1 * ddot1.transpose()),
         ..opts
     };
-    let y = match care_retry(&n.a.transpose(), &c.transpose(), &qy, &rt, &opts_y) {
-        Ok(s) => s,
-        Err(e) => {
-            return Ok((
-                Err(format!("Y∞ Riccati has no stabilizing solution ({e})")),
-                margins,
-            ));
-        }
+    // The Riccati that failed last is solved first: an infeasible γ usually fails the same
+    // condition as the previous one, and then costs one CARE instead of two.
+    let solve_x = || care_retry(&n.a, &b, &qx, &r, &opts_x);
+    let solve_y = || care_retry(&n.a.transpose(), &c.transpose(), &qy, &rt, &opts_y);
+    let fail = |which: &str, e: String, m: Margins| {
+        Ok((
+            Err(format!("{which} Riccati has no stabilizing solution ({e})")),
+            m,
+        ))
     };
-    margins.hy = axis_margin(&y.2);
+    let (x, y) = if y_first {
+        let y = match solve_y() {
+            Ok(s) => s,
+            Err(e) => return fail("Y∞", e, margins),
+        };
+        margins.hy = axis_margin(&y.2);
+        let x = match solve_x() {
+            Ok(s) => s,
+            Err(e) => return fail("X∞", e, margins),
+        };
+        margins.hx = axis_margin(&x.2);
+        (x, y)
+    } else {
+        let x = match solve_x() {
+            Ok(s) => s,
+            Err(e) => return fail("X∞", e, margins),
+        };
+        margins.hx = axis_margin(&x.2);
+        let y = match solve_y() {
+            Ok(s) => s,
+            Err(e) => return fail("Y∞", e, margins),
+        };
+        margins.hy = axis_margin(&y.2);
+        (x, y)
+    };
     // An indefinite X∞ or Y∞ fails a condition whose margin is not tracked: its trial keeps no
     // margins (the Hamiltonians' there would extrapolate to a threshold below it).
     let (xm, ym) = (min_sym_eig(&x.0), min_sym_eig(&y.0));
