@@ -89,6 +89,47 @@ fn mixed_sensitivity_closed_loop_is_w1s_over_ks_and_gamma_is_optimal() {
     assert!(last.accepted && last.gamma == sol.gamma && last.why.starts_with("verified"));
 }
 
+/// A weakly controllable unstable mode, `ẋ = x + w₁ + εu`, `z = [x; u]`, `y = x + v`:
+/// stabilizing needs `u ~ x/ε`, so γ_opt grows like `1/ε` (about `2.4/ε` here). With
+/// `ε = 1e-8` it is ≈ 2.4e8, where `R = diag(−γ², 1)` of the X∞ Riccati has a condition of
+/// 1e17: solved unscaled it was rejected as singular and the plant reported infeasible;
+/// the scaled CARE (`hinfsyn/riccati.rs::scaled_care`) finds and verifies it.
+#[test]
+fn very_large_optimal_gamma_is_found_and_verified() {
+    for eps in [1e-4, 1e-8] {
+        let sys = ss(
+            dmatrix![1.0],
+            dmatrix![1.0, 0.0, eps],
+            dmatrix![1.0; 0.0; 1.0],
+            dmatrix![0.0, 0.0, 0.0; 0.0, 0.0, 1.0; 0.0, 1.0, 0.0],
+        );
+        let p = GeneralizedPlant::new(sys, 1, 1).unwrap();
+        let sol = hinfsyn(&p, &HinfOptions::default()).unwrap();
+        assert!(sol.closed_loop.is_stable().unwrap());
+        // Recomputed here, not taken from the solution.
+        let norm = hinfnorm(&p.sys().lft(&sol.k).unwrap()).unwrap().value;
+        assert!(
+            norm <= sol.gamma * (1.0 + 1e-6),
+            "{norm} > γ = {}",
+            sol.gamma
+        );
+        assert!(
+            sol.gamma * eps > 1.0 && sol.gamma * eps < 10.0,
+            "γ·ε = {}",
+            sol.gamma * eps
+        );
+        // The lower end of the bracket fails the existence conditions.
+        let lo = hinfsyn(
+            &p,
+            &HinfOptions {
+                gamma: Some(sol.gamma_bracket.0),
+                ..Default::default()
+            },
+        );
+        assert!(matches!(lo, Err(Error::Infeasible { .. })), "{lo:?}");
+    }
+}
+
 fn ss(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>) -> StateSpace {
     StateSpace::new(a, b, c, d).unwrap()
 }

@@ -92,7 +92,7 @@ pub enum Error {
     /// cannot decide (a method that decides by convergence, e.g. the matrix sign function,
     /// may still find the solution).
     #[error(
-        "{what} has no stabilizing solution: eigenvalue {} lies on the {boundary} (distance          {distance:.1e}; rounding level {rounding:.1e}, √ε band {band:.1e})",
+        "{what} has no stabilizing solution: eigenvalue {} lies on the {boundary} (distance {distance:.1e}; rounding level {rounding:.1e}, √ε band {band:.1e})",
         fmt_complex(*eigenvalue)
     )]
     OnBoundary {

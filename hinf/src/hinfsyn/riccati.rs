@@ -163,6 +163,42 @@ fn sign_checked(
     Ok((x, k, poles))
 }
 
+/// From this γ the H∞ CAREs are solved in scaled form (see [`scaled_care`]).
+const SCALE_FROM_GAMMA: f64 = 1e4;
+
+/// [`care_retry`] for an H∞ CARE whose first `k` inputs carry `−γ²` in `R`. For
+/// `γ ≥ SCALE_FROM_GAMMA` those inputs are scaled by `1/γ` (`B̃ = BT`, `S̃ = ST`,
+/// `R̃ = TRT`, `T = diag(I/γ, I)`): the same equation for `X` (the Hamiltonian's blocks
+/// `BR⁻¹Bᵀ`, `BR⁻¹Sᵀ`, `SR⁻¹Sᵀ` are invariant) with `R̃ = O(1)` instead of an `R` whose
+/// condition `≈ γ²` `care` rejects as singular from `γ ≈ 1e7` (seen: a 60-state plant with
+/// γ_opt beyond that was reported infeasible). The gain is mapped back, `K = T K̃`.
+fn scaled_care(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    opts: &CareOptions,
+    k: usize,
+    gamma: f64,
+) -> std::result::Result<Care, String> {
+    if gamma < SCALE_FROM_GAMMA {
+        return care_retry(a, b, q, r, opts);
+    }
+    let s = 1.0 / gamma;
+    let mut bt = b.clone();
+    bt.columns_mut(0, k).scale_mut(s);
+    let mut rt = r.clone();
+    rt.rows_mut(0, k).scale_mut(s);
+    rt.columns_mut(0, k).scale_mut(s);
+    let mut o = opts.clone();
+    if let Some(sm) = o.s.as_mut() {
+        sm.columns_mut(0, k).scale_mut(s);
+    }
+    let (x, mut kk, poles) = care_retry(a, &bt, q, &rt, &o)?;
+    kk.rows_mut(0, k).scale_mut(s);
+    Ok((x, kk, poles))
+}
+
 /// `(min |Re λ|)²` over the closed-loop eigenvalues of a CARE: the squared distance of the
 /// Hamiltonian's spectrum from the imaginary axis (the margin of [`Margins::hx`]).
 fn axis_margin(poles: &[Complex64]) -> Option<f64> {
@@ -217,8 +253,18 @@ pub(crate) fn riccatis(
     };
     // The Riccati that failed last is solved first: an infeasible γ usually fails the same
     // condition as the previous one, and then costs one CARE instead of two.
-    let solve_x = || care_retry(&n.a, &b, &qx, &r, &opts_x);
-    let solve_y = || care_retry(&n.a.transpose(), &c.transpose(), &qy, &rt, &opts_y);
+    let solve_x = || scaled_care(&n.a, &b, &qx, &r, &opts_x, nw, gamma);
+    let solve_y = || {
+        scaled_care(
+            &n.a.transpose(),
+            &c.transpose(),
+            &qy,
+            &rt,
+            &opts_y,
+            nz,
+            gamma,
+        )
+    };
     let fail = |which: &str, e: String, m: Margins| {
         Ok((
             Err(format!("{which} Riccati has no stabilizing solution ({e})")),
