@@ -265,36 +265,29 @@ pub(crate) fn riccatis(
             gamma,
         )
     };
-    let fail = |which: &str, e: String, m: Margins| {
-        Ok((
-            Err(format!("{which} Riccati has no stabilizing solution ({e})")),
-            m,
-        ))
+    // One Riccati (`dual`: Y∞), its margin recorded; the error names the failed one.
+    let run = |m: &mut Margins, dual: bool| -> std::result::Result<Care, String> {
+        let (which, sol) = if dual {
+            ("Y∞", solve_y())
+        } else {
+            ("X∞", solve_x())
+        };
+        let sol = sol.map_err(|e| format!("{which} Riccati has no stabilizing solution ({e})"))?;
+        *if dual { &mut m.hy } else { &mut m.hx } = axis_margin(&sol.2);
+        Ok(sol)
     };
-    let (x, y) = if y_first {
-        let y = match solve_y() {
-            Ok(s) => s,
-            Err(e) => return fail("Y∞", e, margins),
-        };
-        margins.hy = axis_margin(&y.2);
-        let x = match solve_x() {
-            Ok(s) => s,
-            Err(e) => return fail("X∞", e, margins),
-        };
-        margins.hx = axis_margin(&x.2);
-        (x, y)
-    } else {
-        let x = match solve_x() {
-            Ok(s) => s,
-            Err(e) => return fail("X∞", e, margins),
-        };
-        margins.hx = axis_margin(&x.2);
-        let y = match solve_y() {
-            Ok(s) => s,
-            Err(e) => return fail("Y∞", e, margins),
-        };
-        margins.hy = axis_margin(&y.2);
-        (x, y)
+    let pair = (|| {
+        let first = run(&mut margins, y_first)?;
+        let second = run(&mut margins, !y_first)?;
+        Ok(if y_first {
+            (second, first)
+        } else {
+            (first, second)
+        })
+    })();
+    let (x, y) = match pair {
+        Ok(p) => p,
+        Err(why) => return Ok((Err(why), margins)),
     };
     // An indefinite X∞ or Y∞ fails a condition whose margin is not tracked: its trial keeps no
     // margins (the Hamiltonians' there would extrapolate to a threshold below it).
