@@ -22,10 +22,12 @@
 //! \[1\] SLICOT Library routine TB05AD, "Frequency response matrix of a state-space
 //!     representation", NICONET; A. J. Laub, "Efficient multivariable frequency response
 //!     computations", IEEE TAC 26(2) (1981) 407–408 (the Hessenberg method).
-//! \[2\] The Schur variant is this crate's choice (the reduction costs more once, ~10n³ against
-//!     ~10n³/3, but each frequency then costs `m·n²` real multiply-adds against about
-//!     `(1 + m)·2n²` for the complex Hessenberg LU); the backward-stability argument is that
-//!     of Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., Thm. 8.5.
+//! \[2\] The Schur variant is this crate's choice (the reduction costs more once, about 10n³
+//!     against 10n³/3 — less than a full Schur decomposition, because the QR's rotations go
+//!     to the rows of `C` and `Bᵀ` instead of into an `n×n` `Q` — but each frequency then
+//!     costs `m·n²` real multiply-adds against about `(1 + m)·2n²` for the complex Hessenberg
+//!     LU); the backward-stability argument is that of Higham, *Accuracy and Stability of
+//!     Numerical Algorithms*, 2nd ed., Thm. 8.5.
 
 mod hessenberg;
 mod schur;
@@ -320,6 +322,29 @@ mod tests {
                 (&o2 - &dense).norm() <= 1e-12 * dense.norm(),
                 "Hessenberg at w = {w}"
             );
+        }
+    }
+
+    /// On the multishift path (n ≥ 128) too, the Schur kernel's probe check accepts the
+    /// form and its response matches the Hessenberg kernel's (both backward stable; the
+    /// bound is n·ε times the response's conditioning, generous here at 1e-10).
+    #[test]
+    fn kernels_agree_on_the_multishift_path() {
+        let n = 140;
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            0.3 * (1.3 * (i * j) as f64 + 0.7 * j as f64).sin() - if i == j { 2.0 } else { 0.0 }
+        });
+        let b = DMatrix::from_fn(n, 2, |i, j| ((i + 3 * j) as f64).cos());
+        let c = DMatrix::from_fn(2, n, |i, j| ((2 * i + j) as f64).sin());
+        let d = DMatrix::zeros(2, 2);
+        let sk = SchurSystem::new(&a, &b, &c, &d).expect("Schur form passes its checks");
+        let hk = HessSystem::new(&a, &b, &c, &d);
+        for w in [0.0, 0.5, 2.0, 30.0] {
+            let s = Complex64::new(0.0, w);
+            let (mut o1, mut o2) = (DMatrix::zeros(2, 2), DMatrix::zeros(2, 2));
+            sk.eval(s, &mut sk.work(), &mut o1).unwrap();
+            hk.eval(s, &mut hk.work(), &mut o2).unwrap();
+            assert!((&o1 - &o2).norm() <= 1e-10 * o2.norm(), "w = {w}");
         }
     }
 

@@ -110,6 +110,18 @@ fn francis_schur(a: &DMatrix<f64>) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
     finite.then_some((q, t))
 }
 
+/// The real Schur factor `T = Qᵀ A Q` (our Hessenberg reduction and Francis QR, as
+/// [`real_schur_unordered`]) with `z ← z·Q` for a `z` of `n` columns and any number of rows,
+/// `Q` never formed: for `C·Q` and `Bᵀ·Q` of a model this saves the `n×n` accumulation, half
+/// the QR's flops. `None` when the QR does not converge or the numbers overflow.
+pub(crate) fn schur_into(a: &DMatrix<f64>, z: &mut DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = a.nrows();
+    let mut t = hessenberg::hessenberg_reduce_into(a, z);
+    hqr::lahqr(t.as_mut_slice(), n, true, Some(z.as_mut_slice())).ok()?;
+    let finite = t.iter().chain(z.iter()).all(|x| x.is_finite());
+    finite.then_some(t)
+}
+
 /// `op(A)·op(B)` (`op(M) = Mᵀ` when the flag is set) by faer's cache-blocked matrix product
 /// on one thread (Goto & van de Geijn, "Anatomy of high-performance matrix multiplication",
 /// ACM TOMS 34 (2008) 12), reading nalgebra's column-major storage without copies.

@@ -144,17 +144,24 @@ fn scattered_uncertainty_envelope_is_upper_bounded_everywhere() {
     check_upper(&w, &env, &fit.sys, f64::INFINITY);
 }
 
-/// KNOWN GAP: with bin scatter the hard bound at order 12 exceeds the envelope by more than
-/// 3 dB next to the steps of the running maximum (3.6 dB at σ = 0.15, at 16 Hz; 5.2 dB at
-/// σ = 0.5, at 30 Hz). Penalised least squares, penalty continuation and 8 Lawson
-/// reweightings still leave it short of a true minimax (Remez-type) fit.
+/// With moderate bin scatter (σ = 0.15, ≈ ±1.3 dB) the hard bound at order 12 stays within
+/// 3 dB of the envelope, although the running maximum has single-bin steps of 7 dB.
 #[test]
-#[ignore = "known gap: hard bound of a scattered envelope exceeds it by 3.6–5.2 dB"]
-fn scattered_uncertainty_envelope_within_3db_at_order_12() {
-    for scatter in [0.15, 0.5] {
-        let (w, env, fit) = envelope_upper_bound(scatter);
-        check_upper(&w, &env, &fit.sys, 3.0);
-    }
+fn moderately_scattered_envelope_within_3db_at_order_12() {
+    let (w, env, fit) = envelope_upper_bound(0.15);
+    check_upper(&w, &env, &fit.sys, 3.0);
+}
+
+/// KNOWN GAP: with σ = 0.5 the hard bound exceeds the envelope by 5.2 dB next to a single-bin
+/// step of −10.7 dB at 15.4 Hz, and raising the order does not help (measured 2026-12-20:
+/// 5.17, 5.18, 5.17, 5.17, 5.16, 4.86 dB at orders 12, 14, 16, 18, 20, 24). Following such a
+/// step from above takes a pole pair of damping ≈ 0.01 placed at the step; the minimax
+/// iteration, started from the least-squares fit, does not find it.
+#[test]
+#[ignore = "known gap: hard bound of a strongly scattered envelope (σ = 0.5) exceeds it by 5.2 dB at orders 12–24"]
+fn strongly_scattered_envelope_within_3db_at_order_12() {
+    let (w, env, fit) = envelope_upper_bound(0.5);
+    check_upper(&w, &env, &fit.sys, 3.0);
 }
 
 #[test]

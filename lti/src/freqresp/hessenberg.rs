@@ -249,7 +249,7 @@ fn cdot(ur: &[f64], ui: &[f64], xr: &[f64], xi: &[f64]) -> (f64, f64) {
 }
 
 /// `Σ c·(xr + i·xi)` for a real row `c`.
-#[inline]
+#[inline(always)]
 pub(super) fn rdot(c: &[f64], xr: &[f64], xi: &[f64]) -> (f64, f64) {
     let mut ar = [0.0f64; 4];
     let mut ai = [0.0f64; 4];

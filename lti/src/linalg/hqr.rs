@@ -16,7 +16,8 @@
 //!   multishift sweeps with level-3 updates instead of the double-shift step (submodule
 //!   `multishift`, LAPACK `dlaqr0`'s scheme).
 //!
-//! Storage: `h` and `z` are `n×n`, column-major (nalgebra's layout), indexed `i + j·n`.
+//! Storage: `h` is `n×n` and `z` has `n` columns (and any number of rows), both
+//! column-major (nalgebra's layout); `h` is indexed `i + j·n`.
 //! Symbol key (as in `dlahqr`, 0-based): the active block is rows/columns `l..=i`; `i1..=i2`
 //! the columns/rows of `H` a transformation touches (the whole of `T` when it is wanted, only
 //! the active block otherwise); `k` the position of the 3×3 reflector chasing the bulge;
@@ -38,7 +39,9 @@ pub(crate) struct NotConverged;
 /// With `want_t`, `h` is overwritten by the full Schur factor `T`; otherwise only the
 /// eigenvalues are computed and the parts of `h` outside the diagonal blocks are garbage.
 /// With `z = Some(z)`, the transformations are accumulated into `z ← z·Q` (pass the
-/// Hessenberg `Q` to get the Schur vectors of the original matrix). Returns the real and
+/// Hessenberg `Q` to get the Schur vectors of the original matrix). `z` is column-major with
+/// `n` columns and `z.len() / n` rows: a thin `z` (a few rows, such as `C·Q_H`) carries the
+/// transformations to where they are needed without the `n×n` accumulation. Returns the real and
 /// imaginary parts of the eigenvalues, in their order along the diagonal (a complex pair as
 /// `+`, then `−`).
 pub(crate) fn lahqr(
@@ -48,6 +51,9 @@ pub(crate) fn lahqr(
     mut z: Option<&mut [f64]>,
 ) -> Result<(Vec<f64>, Vec<f64>), NotConverged> {
     debug_assert_eq!(h.len(), n * n);
+    // Rows of z (its column stride).
+    let zr = z.as_deref().map_or(0, |z| z.len() / n.max(1));
+    debug_assert!(z.as_deref().is_none_or(|z| z.len() == zr * n));
     let mut wr = vec![0.0; n];
     let mut wi = vec![0.0; n];
     if n == 0 {
@@ -168,7 +174,7 @@ pub(crate) fn lahqr(
                     let rows = i1..(k + 3).min(i) + 1;
                     apply3_right(h, n, k, rows, v2, v3, t1);
                     if let Some(z) = z.as_deref_mut() {
-                        apply3_right(z, n, k, 0..n, v2, v3, t1);
+                        apply3_right(z, zr, k, 0..zr, v2, v3, t1);
                     }
                 } else if nr == 2 {
                     let v2 = v[1];
@@ -181,7 +187,7 @@ pub(crate) fn lahqr(
                     }
                     apply2_right(h, n, k, i1..i + 1, v2, t1);
                     if let Some(z) = z.as_deref_mut() {
-                        apply2_right(z, n, k, 0..n, v2, t1);
+                        apply2_right(z, zr, k, 0..zr, v2, t1);
                     }
                 }
             }
@@ -238,7 +244,7 @@ pub(crate) fn lahqr(
                 rot_cols(h, n, p, 0..p, g.c, g.s);
             }
             if let Some(z) = z.as_deref_mut() {
-                rot_cols(z, n, p, 0..n, g.c, g.s);
+                rot_cols(z, zr, p, 0..zr, g.c, g.s);
             }
             let (re, im) = block_eigs(s);
             wr[p] = re[0];
@@ -509,6 +515,25 @@ pub(super) mod tests {
                     "block at {i} has real eigenvalues"
                 );
             }
+        }
+    }
+
+    /// A thin `z` (here 3 rows) receives exactly the transformations of the full Schur
+    /// vectors: `T` is bit for bit the same (the accumulation never feeds back into `H`) and
+    /// `z = z₀·Q` to the rounding of the products, on both the double-shift (n < 128) and the
+    /// multishift path.
+    #[test]
+    fn thin_accumulation_matches_the_schur_vectors() {
+        for (n, seed) in [(1, 1), (2, 2), (7, 3), (40, 4), (150, 5)] {
+            let a = random(n, seed);
+            let z0 = DMatrix::from_fn(3, n, |i, j| ((i * 7 + j * 3) % 13) as f64 / 6.0 - 1.0);
+            let (q, t) = francis_schur(&a).expect("full");
+            let mut z = z0.clone();
+            let t2 = crate::linalg::schur_into(&a, &mut z).expect("thin");
+            assert_eq!(t, t2, "n = {n}: T differs");
+            let tol = 20.0 * n as f64 * f64::EPSILON * z0.norm();
+            let err = (&z - &z0 * &q).norm();
+            assert!(err <= tol, "n = {n}: ‖z − z₀Q‖ = {err:.2e} > {tol:.2e}");
         }
     }
 

@@ -17,9 +17,10 @@
 //! double-shift step of `dlahqr`, and the sweep is, in exact arithmetic, the product of the
 //! `ns/2` double-shift sweeps with the same shifts.
 //!
-//! Storage: `h`, `z` are `n×n` column-major (`i + j·n`). Symbol key: the active block is
-//! `l..=i`; a window is rows/columns `ws..=we`; `u` its accumulated orthogonal factor
-//! (`w×w`, `w = we − ws + 1`); `pos[j]` the position of the next step of bulge `j`.
+//! Storage: `h` is `n×n`, `z` has `n` columns (any number of rows), both column-major
+//! (`h` indexed `i + j·n`). Symbol key: the active block is `l..=i`; a window is
+//! rows/columns `ws..=we`; `u` its accumulated orthogonal factor (`w×w`,
+//! `w = we − ws + 1`); `pos[j]` the position of the next step of bulge `j`.
 
 use super::hqr::{apply2_right, apply3_right, first_column, larfg};
 use faer::linalg::matmul::matmul;
@@ -183,28 +184,32 @@ fn apply_window(
     let w = we + 1 - ws;
     let um = MatRef::from_column_major_slice_with_stride(u, w, w, w);
     let par = Par::Seq;
-    // dst ← src·u or uᵀ·src through a reused copy of the block (`tmp`).
-    let mut product = |m: &mut [f64], r0: usize, c0: usize, nr: usize, nc: usize, left: bool| {
-        if nr == 0 || nc == 0 {
-            return;
-        }
-        tmp.clear();
-        for c in c0..c0 + nc {
-            tmp.extend_from_slice(&m[r0 + c * n..r0 + nr + c * n]);
-        }
-        let src = MatRef::from_column_major_slice_with_stride(tmp.as_slice(), nr, nc, nr);
-        let mm = MatMut::from_column_major_slice_with_stride_mut(m, n, n, n);
-        let dst = mm.submatrix_mut(r0, c0, nr, nc);
-        if left {
-            matmul(dst, Accum::Replace, um.transpose(), src, 1.0, par);
-        } else {
-            matmul(dst, Accum::Replace, src, um, 1.0, par);
-        }
-    };
-    product(h, ws, we + 1, w, (i2 + 1).saturating_sub(we + 1), true);
-    product(h, i1, ws, ws - i1, w, false);
+    // dst ← src·u or uᵀ·src through a reused copy of the block (`tmp`); `ld` is the
+    // column stride (and row count) of `m`.
+    let mut product =
+        |m: &mut [f64], ld: usize, r0: usize, c0: usize, nr: usize, nc: usize, left: bool| {
+            if nr == 0 || nc == 0 {
+                return;
+            }
+            tmp.clear();
+            for c in c0..c0 + nc {
+                tmp.extend_from_slice(&m[r0 + c * ld..r0 + nr + c * ld]);
+            }
+            let src = MatRef::from_column_major_slice_with_stride(tmp.as_slice(), nr, nc, nr);
+            let mm = MatMut::from_column_major_slice_with_stride_mut(m, ld, n, ld);
+            let dst = mm.submatrix_mut(r0, c0, nr, nc);
+            if left {
+                matmul(dst, Accum::Replace, um.transpose(), src, 1.0, par);
+            } else {
+                matmul(dst, Accum::Replace, src, um, 1.0, par);
+            }
+        };
+    product(h, n, ws, we + 1, w, (i2 + 1).saturating_sub(we + 1), true);
+    product(h, n, i1, ws, ws - i1, w, false);
     if let Some(z) = z {
-        product(z, 0, ws, n, w, false);
+        // z has n columns and any number of rows (see `hqr::lahqr`).
+        let zr = z.len() / n;
+        product(z, zr, 0, ws, zr, w, false);
     }
 }
 
