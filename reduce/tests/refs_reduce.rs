@@ -134,6 +134,25 @@ fn sweep_max(g: &StateSpace, gr: &StateSpace, wp: f64) -> f64 {
     at_best.max(fm)
 }
 
+/// The f64 evaluation error of `σ̄(G(jω) − Gr(jω))` near the peak, measured: the largest
+/// relative gap between the f64 value (`evalfr`, LU) and the double-double value on the 11 grid
+/// points of [`sweep_max`] around `wp`. The cancellation `‖G‖ ≫ ‖G − Gr‖` makes any f64
+/// evaluation of the error system inexact at this level (the normwise first-order bound,
+/// `n·ε·κ₂(jωI − A)·‖C‖‖X‖/‖G − Gr‖`, is 3.5 on `reduce_pub_013`: true but useless), and our
+/// `hinfnorm` is one more f64 evaluation of the same system.
+fn f64_eval_error(g: &StateSpace, gr: &StateSpace, wp: f64) -> f64 {
+    (-5..=5)
+        .map(|k: i32| {
+            let w = wp * 10f64.powf(f64::from(k) / 200.0);
+            let s = Complex64::new(0.0, w);
+            let e = g.evalfr(s).unwrap() - gr.evalfr(s).unwrap();
+            let f = e.svd(false, false).singular_values[0];
+            let d = common::sigma_err_dd(g, gr, w);
+            (f - d).abs() / d
+        })
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn refs_hsv() {
     run("reduce/hsv", |case| {
@@ -200,11 +219,19 @@ fn refs_balanced_truncation() {
                     // tolerance, the reference underestimates the supremum.
                     let wp = bt["err_peak_freq"].as_f64().unwrap();
                     let sweep = sweep_max(&g, &red.sys, wp);
-                    if sweep > e_ref * (1.0 + rel_err) && red.err_hinf >= sweep * (1.0 - 1e-9) {
+                    // Ours is an f64 norm of the error system (evaluated through the Schur
+                    // form, not by LU), so it may sit below the attained value by an
+                    // evaluation error of the measured size η, with either sign: allowed 2η
+                    // (η is a sample of 11 points, ours a different rounding path). Until
+                    // 2026-12 this was 1e-9, which held only because ours happened to round up.
+                    let eta = f64_eval_error(&g, &red.sys, wp);
+                    if sweep > e_ref * (1.0 + rel_err) && red.err_hinf >= sweep * (1.0 - 2.0 * eta)
+                    {
                         note = " (reference below the sweep lower bound)";
                         eprintln!(
                             "{}: order {r} {method:?}: reference ‖G − Gr‖∞ = {e_ref:.10e} is \
-                             below an attained σ̄(G − Gr) = {sweep:.10e} (double-double); ours {:.10e}",
+                             below an attained σ̄(G − Gr) = {sweep:.10e} (double-double); ours {:.10e} \
+                             (f64 evaluation error measured near the peak: {eta:.1e} relative)",
                             case["id"], red.err_hinf
                         );
                     }

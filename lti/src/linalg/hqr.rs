@@ -145,7 +145,7 @@ pub(crate) fn lahqr(
             for k in m..i {
                 let nr = 3.min(i - k + 1);
                 if k > m {
-                    v[..nr].copy_from_slice(&h[ix(k, k - 1)..ix(k, k - 1) + nr]);
+                    v = bulge_column(h, ix(k, k - 1), nr);
                 }
                 let t1 = larfg(nr, &mut v);
                 if k > m {
@@ -366,6 +366,35 @@ pub(super) fn first_column(
     v
 }
 
+/// The `nr ≤ 3` entries of `h` from `at` down a column, read one by one.
+///
+/// Not `copy_from_slice`: for a run-time length it becomes a `memcpy` call whose two
+/// overlapping 16-byte loads read what the previous step's vectorized column update has just
+/// stored, and which store-to-load forwarding cannot serve when a load straddles two stores.
+/// That stall cost a third of the QR's time at some orders (n ≡ 0, 1 mod 8 with vectors,
+/// n ≡ 2, 3 mod 8 without: where the stores fall decides); scalar loads are always forwarded.
+#[inline(always)]
+pub(super) fn bulge_column(h: &[f64], at: usize, nr: usize) -> [f64; 3] {
+    let mut v = [0.0; 3];
+    for (r, x) in v.iter_mut().enumerate().take(nr) {
+        *x = h[at + r];
+    }
+    v
+}
+
+/// `√(a² + b²)`, directly where the squares can neither overflow nor lose the larger one to
+/// underflow, else by `f64::hypot` (libm's scaled, correctly rounded version, several times
+/// slower; the direct form is within 2 ulp).
+#[inline(always)]
+pub(super) fn pythag(a: f64, b: f64) -> f64 {
+    let big = a.abs().max(b.abs());
+    if big > 1e-150 && big < 1e150 {
+        (a * a + b * b).sqrt()
+    } else {
+        a.hypot(b)
+    }
+}
+
 /// Householder reflector (LAPACK `dlarfg`) for `x = v[..nr]`: on return `v[0] = β` and
 /// `v[1..nr]` the essential part of `u` (u₀ = 1) with `(I − τ u uᵀ) x = β e₁`; returns `τ`.
 pub(super) fn larfg(nr: usize, v: &mut [f64; 3]) -> f64 {
@@ -377,7 +406,7 @@ pub(super) fn larfg(nr: usize, v: &mut [f64; 3]) -> f64 {
         return 0.0;
     }
     let mut alpha = v[0];
-    let mut beta = -alpha.hypot(xnorm).copysign(alpha);
+    let mut beta = -pythag(alpha, xnorm).copysign(alpha);
     let rsafmn = f64::EPSILON / f64::MIN_POSITIVE;
     let safmin = f64::MIN_POSITIVE / f64::EPSILON;
     let mut knt = 0;
@@ -390,7 +419,7 @@ pub(super) fn larfg(nr: usize, v: &mut [f64; 3]) -> f64 {
     }
     if knt > 0 {
         xnorm = v[1..nr].iter().map(|x| x * x).sum::<f64>().sqrt();
-        beta = -alpha.hypot(xnorm).copysign(alpha);
+        beta = -pythag(alpha, xnorm).copysign(alpha);
     }
     let tau = (beta - alpha) / beta;
     let scal = 1.0 / (alpha - beta);
@@ -540,6 +569,18 @@ pub(super) mod tests {
     pub(in crate::linalg) fn random(n: usize, seed: u64) -> DMatrix<f64> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         DMatrix::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0))
+    }
+
+    proptest! {
+        /// The direct `√(a² + b²)` is within 2 ulp of libm's `hypot` (two roundings in the
+        /// squares, one in the sum, half an ulp in the root), and exact at the scaled
+        /// fallback's extremes.
+        #[test]
+        fn pythag_agrees_with_hypot(ma in -1.0f64..1.0, ea in -320i32..300, mb in -1.0f64..1.0, eb in -320i32..300) {
+            let (a, b) = (ma * 2f64.powi(ea), mb * 2f64.powi(eb));
+            let (p, h) = (pythag(a, b), a.hypot(b));
+            prop_assert!((p - h).abs() <= 2.0 * f64::EPSILON * h, "{a:e}, {b:e}: {p:e} vs {h:e}");
+        }
     }
 
     proptest! {

@@ -121,11 +121,10 @@ fn chase_step(
     let ix = |r: usize, c: usize| r + c * n;
     let w = we + 1 - ws;
     let nr = 3.min(i - k + 1);
-    let mut v = [0.0; 3];
-    match intro {
-        Some(v0) => v = v0,
-        None => v[..nr].copy_from_slice(&h[ix(k, k - 1)..ix(k, k - 1) + nr]),
-    }
+    let mut v = match intro {
+        Some(v0) => v0,
+        None => super::hqr::bulge_column(h, ix(k, k - 1), nr),
+    };
     let t1 = larfg(nr, &mut v);
     if intro.is_none() {
         h[ix(k, k - 1)] = v[0];
@@ -379,7 +378,7 @@ fn house(x: &[f64]) -> (f64, f64, Vec<f64>) {
         return (0.0, x[0], u);
     }
     let alpha = x[0];
-    let beta = -alpha.hypot(xnorm).copysign(alpha);
+    let beta = -super::hqr::pythag(alpha, xnorm).copysign(alpha);
     let tau = (beta - alpha) / beta;
     let scal = 1.0 / (alpha - beta);
     u[1..].iter_mut().for_each(|a| *a *= scal);
