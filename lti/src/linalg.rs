@@ -179,6 +179,29 @@ pub(crate) fn lu_solve(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Option<(DMatrix<f6
     Some((x, growth))
 }
 
+/// Complex LU solve `A X = B` with partial pivoting (as [`lu_solve`]: nalgebra's unblocked LU
+/// below [`BLOCKED_LU_MIN`], faer's blocked one, LAPACK `zgetrf`/`zgetrs`, above); `None` when
+/// a pivot is exactly zero or not finite.
+pub(crate) fn lu_solve_c(
+    a: &DMatrix<Complex64>,
+    b: &DMatrix<Complex64>,
+) -> Option<DMatrix<Complex64>> {
+    let n = a.nrows();
+    if a.ncols() != n || b.nrows() != n {
+        return None;
+    }
+    if n < BLOCKED_LU_MIN {
+        return a.clone().lu().solve(b);
+    }
+    let fa = faer::MatRef::from_column_major_slice(a.as_slice(), n, n);
+    let lu = fa.partial_piv_lu();
+    let u = lu.U();
+    pivot_ratio((0..n).map(|i| u[(i, i)].norm()))?;
+    let fb = faer::MatRef::from_column_major_slice(b.as_slice(), n, b.ncols());
+    let x = faer::linalg::solvers::Solve::solve(&lu, fb);
+    Some(DMatrix::from_fn(n, b.ncols(), |i, j| x[(i, j)]))
+}
+
 /// `min|uᵢᵢ| / max|uᵢᵢ|` of an LU factor's pivots; `None` when a pivot is zero or NaN (NaN
 /// pivots count as singular).
 fn pivot_ratio(pivots: impl Iterator<Item = f64>) -> Option<f64> {
@@ -319,4 +342,42 @@ pub(crate) fn gen_eigvals(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<Vec<(Com
 /// ```
 pub fn svd(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>, DMatrix<f64>)> {
     svd_full(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both sides of the blocked-LU threshold solve to a backward error of a few `n·ε`
+    /// (`‖AX − B‖ / (‖A‖‖X‖ + ‖B‖)`, Higham Thm 9.4), and an exactly singular matrix is
+    /// reported, not solved into infinities.
+    #[test]
+    fn complex_lu_solve_is_backward_stable_and_reports_singularity() {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut r = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [5, BLOCKED_LU_MIN - 1, BLOCKED_LU_MIN, 150] {
+            let a = DMatrix::from_fn(n, n, |_, _| Complex64::new(r(), r()));
+            let b = DMatrix::from_fn(n, 3, |_, _| Complex64::new(r(), r()));
+            let x = lu_solve_c(&a, &b).expect("regular");
+            let be = (&a * &x - &b).norm() / (a.norm() * x.norm() + b.norm());
+            assert!(
+                be < 10.0 * n as f64 * f64::EPSILON,
+                "n = {n}: backward error {be:e}"
+            );
+            let mut sing = a.clone();
+            sing.set_column(1, &a.column(0).clone_owned());
+            sing.set_column(2, &a.column(0).clone_owned());
+            let z = Complex64::new(0.0, 0.0);
+            sing.column_mut(0).fill(z);
+            assert!(
+                lu_solve_c(&sing, &b).is_none(),
+                "n = {n}: singular matrix solved"
+            );
+        }
+    }
 }

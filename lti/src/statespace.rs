@@ -488,9 +488,8 @@ impl StateSpace {
         for i in 0..n {
             m[(i, i)] += s;
         }
-        let lu = m.lu();
         let bc = self.b.map(|x| Complex64::new(x, 0.0));
-        let x = lu.solve(&bc).ok_or_else(|| Error::Singular {
+        let x = crate::linalg::lu_solve_c(&m, &bc).ok_or_else(|| Error::Singular {
             what: format!("sI − A at s = {}", crate::error::fmt_complex(s)),
             rcond: None,
         })?;
