@@ -11,6 +11,7 @@
 #![deny(missing_docs)]
 
 mod assumptions;
+mod augw;
 mod error;
 mod h2syn;
 mod hinfsyn;
@@ -18,6 +19,7 @@ mod lqr;
 mod plant;
 
 pub use assumptions::{AssumptionOptions, check_assumptions};
+pub use augw::{augw, mixsyn};
 pub use error::{Error, Result};
 pub use h2syn::{H2Solution, h2syn};
 pub use hinfsyn::{GammaTrial, HinfOptions, HinfSolution, hinfsyn};
