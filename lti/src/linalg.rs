@@ -344,9 +344,55 @@ pub fn svd(a: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>, DMatrix<f64>)> {
     svd_full(a)
 }
 
+/// Singular values of a real matrix, non-increasing (faer's bidiagonal SVD without the
+/// vectors: LAPACK `dgesvd` with `JOBU = JOBVT = 'N'`, a fraction of the full SVD's work).
+///
+/// # Errors
+/// [`Error::NoConvergence`] when the bidiagonal QR iteration fails.
+///
+/// # Example
+/// ```
+/// use nalgebra::dmatrix;
+/// let s = robctl_lti::linalg::singular_values(&dmatrix![3.0, 0.0; 0.0, -4.0])?;
+/// assert_eq!(s, vec![4.0, 3.0]);
+/// # Ok::<(), robctl_lti::Error>(())
+/// ```
+pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
+    let (r, c) = a.shape();
+    if r == 0 || c == 0 {
+        return Ok(Vec::new());
+    }
+    let mut s = to_faer(a)
+        .singular_values()
+        .map_err(|_| Error::NoConvergence {
+            routine: "singular values (faer bidiagonal QR)".into(),
+            iterations: 30 * r.max(c),
+        })?;
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The values alone agree with the full SVD's to a few ε·σ₁ (same bidiagonalization, the
+    /// QR iteration without the rotations' accumulation).
+    #[test]
+    fn singular_values_agree_with_the_full_svd() {
+        for (r, c) in [(1, 1), (5, 3), (3, 5), (40, 40), (90, 70)] {
+            let a = DMatrix::from_fn(r, c, |i, j| {
+                ((i * 7 + j * 11) % 13) as f64 - 6.0 + 0.1 * (i as f64)
+            });
+            let s = singular_values(&a).expect("values");
+            let (_, s_full, _) = svd(&a).expect("svd");
+            assert_eq!(s.len(), s_full.len());
+            for (x, y) in s.iter().zip(&s_full) {
+                assert!((x - y).abs() <= 20.0 * r.max(c) as f64 * f64::EPSILON * s_full[0]);
+            }
+            assert!(s.windows(2).all(|w| w[0] >= w[1]));
+        }
+    }
 
     /// Both sides of the blocked-LU threshold solve to a backward error of a few `n·ε`
     /// (`‖AX − B‖ / (‖A‖‖X‖ + ‖B‖)`, Higham Thm 9.4), and an exactly singular matrix is

@@ -184,13 +184,44 @@ pub fn hsvd_with(sys: &StateSpace, alpha: f64) -> Result<Hsvd> {
     check_alpha(alpha, sys.time(), "alpha (hsvd)")?;
     let mut split = stable_part(sys, alpha)?;
     let n_unstable = split.n_unstable();
-    let f = SqrtFactors::with_schur(&split.gs, split.schur.take())?;
+    let hsv = hankel_values(&split.gs, split.schur.take())?;
     Ok(Hsvd {
-        hsv: f.sigma,
+        hsv,
         n_unstable,
         near_boundary: split.near,
         alpha,
     })
+}
+
+/// The Hankel singular values alone: the Gramian factors of [`SqrtFactors::with_schur`] and
+/// the singular values of `LᵀU` without the vectors (as AB13AD, which needs no balancing
+/// transformation). Checked a posteriori by the trace identity `Σσᵢ² = ‖LᵀU‖²_F`: a
+/// backward-stable SVD gives the exact values of `LᵀU + E` with `‖E‖ ≤ c·n·ε·‖LᵀU‖`, so the two
+/// sides agree to `2c·n·ε·‖LᵀU‖²_F` (c = 100 as for the full SVD's reconstruction check).
+fn hankel_values(gs: &StateSpace, schur: Option<(DMatrix<f64>, DMatrix<f64>)>) -> Result<Vec<f64>> {
+    let n = gs.nx();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let sch = match schur {
+        Some((q, t)) => RealSchur { q, t },
+        None => RealSchur::new(gs.a())?,
+    };
+    let g = gram_chol_schur(&sch, gs)?;
+    let prod = g.l.transpose() * &g.u;
+    let sigma = robctl_lti::linalg::singular_values(&prod)?;
+    let fro2 = prod.norm_squared();
+    let sum2: f64 = sigma.iter().map(|s| s * s).sum();
+    if (sum2 - fro2).abs() > 200.0 * n as f64 * f64::EPSILON * fro2 {
+        return Err(Error::Numerical {
+            what: "singular values of R_o·R_cᵀ (hsvd)".into(),
+            why: format!(
+                "Σσ² = {sum2:.6e} differs from ‖LᵀS‖²_F = {fro2:.6e} by more than the SVD's \
+                 backward error allows"
+            ),
+        });
+    }
+    Ok(sigma)
 }
 
 /// The split of a model for reduction: `Gs`, `Gu` (None when every pole is stable), the
