@@ -370,9 +370,10 @@ pub(super) fn first_column(
 ///
 /// Not `copy_from_slice`: for a run-time length it becomes a `memcpy` call whose two
 /// overlapping 16-byte loads read what the previous step's vectorized column update has just
-/// stored, and which store-to-load forwarding cannot serve when a load straddles two stores.
-/// That stall cost a third of the QR's time at some orders (n ≡ 0, 1 mod 8 with vectors,
-/// n ≡ 2, 3 mod 8 without: where the stores fall decides); scalar loads are always forwarded.
+/// stored. That call cost a third of the QR's time at some orders (n ≡ 0, 1 mod 8 with
+/// vectors, n ≡ 2, 3 mod 8 without), most likely by store-to-load forwarding failing where a
+/// load straddles two stores (inferred from the pattern: the VM has no hardware counters to
+/// show it); scalar loads removed it.
 #[inline(always)]
 pub(super) fn bulge_column(h: &[f64], at: usize, nr: usize) -> [f64; 3] {
     let mut v = [0.0; 3];
