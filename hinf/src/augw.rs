@@ -215,6 +215,28 @@ mod tests {
         (g, w1, w2, w3)
     }
 
+    /// `[W₁S; W₂KS; W₃T]` of the unity loop `u = K e`, built by feedback and series only
+    /// (independent of `augw`), and `S = (I + GK)⁻¹` itself.
+    fn weighted_sensitivities(
+        g: &StateSpace,
+        k: &StateSpace,
+        w: [&StateSpace; 3],
+    ) -> (StateSpace, StateSpace) {
+        let eye = StateSpace::gain(DMatrix::identity(g.ny(), g.ny())).expect("I");
+        let s_map = eye
+            .feedback(&k.series(g).expect("GK"), FeedbackSign::Negative)
+            .expect("S");
+        let ks = s_map.series(k).expect("KS");
+        let t = ks.series(g).expect("T");
+        let m = vstack(&[
+            &s_map.series(w[0]).expect("W1 S"),
+            &ks.series(w[1]).expect("W2 KS"),
+            &t.series(w[2]).expect("W3 T"),
+        ])
+        .expect("stack");
+        (m, s_map)
+    }
+
     /// Against the block formula evaluated pointwise from the factors' own responses:
     /// `P(s) = [W₁, −W₁G; 0, W₂; 0, W₃G; I, −G]`.
     #[test]
@@ -252,18 +274,7 @@ mod tests {
             dmatrix![0.5, 0.1; 0.0, 0.3],
         );
         let cl = p.sys().lft(&k).expect("lft");
-        // S = (I + GK)⁻¹: the map r → e of the unity loop; KS and T = GKS follow in series.
-        let eye = StateSpace::gain(DMatrix::identity(2, 2)).expect("I");
-        let gk = k.series(&g).expect("GK"); // G·K
-        let s_map = eye.feedback(&gk, FeedbackSign::Negative).expect("S");
-        let ks = s_map.series(&k).expect("KS");
-        let t = ks.series(&g).expect("T");
-        let want = vstack(&[
-            &s_map.series(&w1).expect("W1 S"),
-            &ks.series(&w2).expect("W2 KS"),
-            &t.series(&w3).expect("W3 T"),
-        ])
-        .expect("stack");
+        let (want, _) = weighted_sensitivities(&g, &k, [&w1, &w2, &w3]);
         for w in [0.0, 0.7, 5.0] {
             let s = Complex64::new(0.0, w);
             let (a, b) = (cl.evalfr(s).expect("cl"), want.evalfr(s).expect("want"));
@@ -303,23 +314,11 @@ mod tests {
         let (g, w1, w2, w3) = case();
         let sol =
             mixsyn(&g, Some(&w1), Some(&w2), Some(&w3), &HinfOptions::default()).expect("mixsyn");
-        let k = &sol.k;
-        let eye = StateSpace::gain(DMatrix::identity(2, 2)).expect("I");
-        let s_map = eye
-            .feedback(&k.series(&g).expect("GK"), FeedbackSign::Negative)
-            .expect("S");
+        let (m, s_map) = weighted_sensitivities(&g, &sol.k, [&w1, &w2, &w3]);
         assert!(
             s_map.is_stable().expect("poles"),
             "S unstable: K does not stabilize G"
         );
-        let ks = s_map.series(k).expect("KS");
-        let t = ks.series(&g).expect("T");
-        let m = vstack(&[
-            &s_map.series(&w1).expect("W1 S"),
-            &ks.series(&w2).expect("W2 KS"),
-            &t.series(&w3).expect("W3 T"),
-        ])
-        .expect("stack");
         let norm = robctl_lti::hinfnorm(&m).expect("norm").value;
         assert!(
             norm <= sol.gamma * (1.0 + 1e-4),

@@ -12,7 +12,7 @@
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use robctl_lti::{RealSchur, StateSpace, gram_chol_schur};
+use robctl_lti::{RealSchur, SchurGramFactors, StateSpace, gram_chol_schur};
 
 use crate::decompose::{check_alpha, default_alpha, is_stable_strict, stabsep};
 use crate::error::{Error, Result};
@@ -65,13 +65,7 @@ impl SqrtFactors {
                 v: DMatrix::zeros(0, 0),
             });
         }
-        let sch = match schur {
-            Some((q, t)) => RealSchur { q, t },
-            None => RealSchur::new(gs.a())?,
-        };
-        // P = (QU)(QU)ᵀ, Q_o = (QL)(QL)ᵀ, so LᵀS = (QL)ᵀ(QU) = LᵀU (Q cancels).
-        let g = gram_chol_schur(&sch, gs)?;
-        let prod = g.l.transpose() * &g.u;
+        let (sch, g, prod) = gram_product(gs, schur)?;
         // faer's SVD through the lti facade: nalgebra's implicit-shift SVD was seen to stop
         // on a non-negligible off-diagonal entry (a 7-state discrete model: σ₂ off by 8e-3
         // with ε as threshold, reconstruction error 8e-12·‖·‖ with 5ε). The factorization is
@@ -193,6 +187,21 @@ pub fn hsvd_with(sys: &StateSpace, alpha: f64) -> Result<Hsvd> {
     })
 }
 
+/// The real Schur form of `Gs`'s `A` (given or computed), the Gramians' Cholesky factors on
+/// it, and `LᵀU`: `P = (QU)(QU)ᵀ`, `Q_o = (QL)(QL)ᵀ`, so `LᵀS = (QL)ᵀ(QU) = LᵀU` (Q cancels).
+fn gram_product(
+    gs: &StateSpace,
+    schur: Option<(DMatrix<f64>, DMatrix<f64>)>,
+) -> Result<(RealSchur, SchurGramFactors, DMatrix<f64>)> {
+    let sch = match schur {
+        Some((q, t)) => RealSchur { q, t },
+        None => RealSchur::new(gs.a())?,
+    };
+    let g = gram_chol_schur(&sch, gs)?;
+    let prod = g.l.transpose() * &g.u;
+    Ok((sch, g, prod))
+}
+
 /// The Hankel singular values alone: the Gramian factors of [`SqrtFactors::with_schur`] and
 /// the singular values of `LᵀU` without the vectors (as AB13AD, which needs no balancing
 /// transformation). Checked a posteriori by the trace identity `Σσᵢ² = ‖LᵀU‖²_F`: a
@@ -203,12 +212,7 @@ fn hankel_values(gs: &StateSpace, schur: Option<(DMatrix<f64>, DMatrix<f64>)>) -
     if n == 0 {
         return Ok(Vec::new());
     }
-    let sch = match schur {
-        Some((q, t)) => RealSchur { q, t },
-        None => RealSchur::new(gs.a())?,
-    };
-    let g = gram_chol_schur(&sch, gs)?;
-    let prod = g.l.transpose() * &g.u;
+    let (_, _, prod) = gram_product(gs, schur)?;
     let sigma = robctl_lti::linalg::singular_values(&prod)?;
     let fro2 = prod.norm_squared();
     let sum2: f64 = sigma.iter().map(|s| s * s).sum();

@@ -103,6 +103,8 @@ fn reduce_small(a: &DMatrix<f64>, mut z: Option<&mut DMatrix<f64>>, r0: usize) -
     let mut h = a.clone();
     let hs = h.as_mut_slice();
     let mut v = vec![0.0; n];
+    // Scratch of right_apply: a row count of H or of z.
+    let mut w = vec![0.0; n.max(z.as_deref().map_or(0, DMatrix::nrows))];
     for k in 0..n - 2 {
         // x = H[k+1.., k]
         let col = &hs[k * n + k + 1..(k + 1) * n];
@@ -135,11 +137,11 @@ fn reduce_small(a: &DMatrix<f64>, mut z: Option<&mut DMatrix<f64>>, r0: usize) -
             c.iter_mut().zip(v).for_each(|(x, y)| *x -= w * y);
         }
         // From the right: all rows, columns k+1.. (w = H[:, k+1..] v, then a rank-1 update).
-        right_apply(hs, n, 0, k + 1, v, tau);
+        right_apply(hs, n, 0, k + 1, v, tau, &mut w);
         if let Some(z) = z.as_deref_mut() {
             let zr = z.nrows();
             if r0 < zr {
-                right_apply(z.as_mut_slice(), zr, r0, k + 1, v, tau);
+                right_apply(z.as_mut_slice(), zr, r0, k + 1, v, tau, &mut w);
             }
         }
     }
@@ -147,9 +149,10 @@ fn reduce_small(a: &DMatrix<f64>, mut z: Option<&mut DMatrix<f64>>, r0: usize) -
 }
 
 /// `M[r0.., c0..c0+len(v)] ← M[r0.., c0..] (I − τ v vᵀ)` for a column-major `M` with `ld` rows.
-fn right_apply(m: &mut [f64], ld: usize, r0: usize, c0: usize, v: &[f64], tau: f64) {
-    let rows = ld - r0;
-    let mut w = vec![0.0; rows];
+/// `w` is scratch of at least `ld − r0` entries.
+fn right_apply(m: &mut [f64], ld: usize, r0: usize, c0: usize, v: &[f64], tau: f64, w: &mut [f64]) {
+    let w = &mut w[..ld - r0];
+    w.fill(0.0);
     for (t, &vt) in v.iter().enumerate() {
         let c = &m[(c0 + t) * ld + r0..(c0 + t + 1) * ld];
         w.iter_mut().zip(c).for_each(|(wi, x)| *wi += x * vt);
@@ -157,7 +160,7 @@ fn right_apply(m: &mut [f64], ld: usize, r0: usize, c0: usize, v: &[f64], tau: f
     for (t, &vt) in v.iter().enumerate() {
         let f = tau * vt;
         let c = &mut m[(c0 + t) * ld + r0..(c0 + t + 1) * ld];
-        c.iter_mut().zip(&w).for_each(|(x, wi)| *x -= f * wi);
+        c.iter_mut().zip(w.iter()).for_each(|(x, wi)| *x -= f * wi);
     }
 }
 
