@@ -9,7 +9,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
 use robctl_lti::StateSpace;
-use robctl_mu::{BlockStructure, Complex64, mu_sweep, mu_sweep_frd, mu_upper, mussv};
+use robctl_mu::{BlockStructure, Complex64, mu_lower, mu_sweep, mu_sweep_frd, mu_upper, mussv};
 
 /// A fixed LCG: deterministic well-spread numbers in [-1, 1).
 fn lcg(seed: u64) -> impl FnMut() -> f64 {
@@ -58,6 +58,14 @@ fn bench(c: &mut Criterion) {
     let r = BlockStructure::from_blk(&[[2, 0], [1, 1], [3, 3]]).unwrap();
     c.bench_function("mussv 6x6, repeated 2 + full 1 + full 3", |b| {
         b.iter(|| mussv(&m, &r).unwrap())
+    });
+    // Mixed: the D,G upper bound and the real-value search of the lower bound.
+    let x = BlockStructure::from_blk(&[[-1, 0], [-1, 0], [1, 1], [3, 3]]).unwrap();
+    c.bench_function("mussv 6x6, real 1 + real 1 + full 1 + full 3", |b| {
+        b.iter(|| mussv(&m, &x).unwrap())
+    });
+    c.bench_function("mu_lower 6x6, real 1 + real 1 + full 1 + full 3", |b| {
+        b.iter(|| mu_lower(&m, &x, 2).unwrap())
     });
 }
 

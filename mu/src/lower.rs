@@ -24,6 +24,7 @@ use crate::structure::{Block, BlockStructure};
 use crate::upper::hermitian::{gram, lambda_max, mul_adj_into, mul_into};
 use crate::{Error, Result};
 
+pub(crate) mod mixed;
 pub(crate) mod power;
 
 /// A certified lower bound of μ.
@@ -335,12 +336,15 @@ pub(crate) fn certify(
     })
 }
 
-/// Lower bound of μ_Δ(M) for complex structures, with the destabilizing Δ.
+/// Lower bound of μ_Δ(M), with the destabilizing Δ.
+///
+/// For complex structures, the power iteration of the module docs. With repeated real blocks,
+/// a search over the real blocks' vertex values around the complex lower bound of the reduced
+/// matrix (the `mixed` module): the Δ returned is real on the real blocks and certified like
+/// the complex one, but the bound can fall below μ when the worst real values are interior.
 ///
 /// # Errors
-/// [`Error::Dimension`]/[`Error::Argument`] if `m` does not fit or is not finite;
-/// [`Error::Structure`] if the structure has a repeated real block (a real lower bound, the
-/// Young–Doyle mixed iteration, is not implemented).
+/// [`Error::Dimension`]/[`Error::Argument`] if `m` does not fit or is not finite.
 ///
 /// # Example
 /// ```
@@ -360,10 +364,7 @@ pub fn mu_lower(
 ) -> Result<MuLower> {
     structure.check(m)?;
     if structure.has_real() {
-        return Err(Error::Structure {
-            why: "lower bound with repeated real blocks is not implemented (complex blocks only)"
-                .into(),
-        });
+        return mixed::mixed_lower(m, structure, restarts, sigma_max(m));
     }
     let mut best: Option<MuLower> = None;
     for b0 in power_starts(m, restarts) {

@@ -11,7 +11,8 @@ use num_complex::Complex64;
 
 use crate::Result;
 use crate::lower::{
-    MuLower, POWER_ITERS, POWER_TOL, from_power, lower_with_start, power, power_starts, trivial,
+    MuLower, POWER_ITERS, POWER_TOL, from_power, lower_with_start, mixed, power, power_starts,
+    sigma_max, trivial,
 };
 use crate::structure::BlockStructure;
 #[cfg(doc)]
@@ -23,7 +24,7 @@ use crate::upper::{MuUpper, scalar_scalings, upper_at, upper_from};
 pub struct MuBounds {
     /// Upper bound σ̄(d M d_right⁻¹) (evaluated at the returned scalings).
     pub upper: f64,
-    /// Lower bound 1/σ̄(Δ) (0 when the structure has real blocks: not computed).
+    /// Lower bound 1/σ̄(Δ) (0 when no Δ was found: M = 0, or no real value destabilizes).
     pub lower: f64,
     /// Left D scaling of the upper bound.
     pub d: DMatrix<Complex64>,
@@ -31,9 +32,9 @@ pub struct MuBounds {
     pub d_right: DMatrix<Complex64>,
     /// G scaling of the mixed upper bound (see [`MuUpper::g`]); `None` for complex structures.
     pub g: Option<DMatrix<Complex64>>,
-    /// The destabilizing Δ of the lower bound (None for structures with real blocks).
+    /// The destabilizing Δ of the lower bound (real on the real blocks).
     pub delta: Option<DMatrix<Complex64>>,
-    /// σ_min(I − MΔ)/(1 + σ̄(M)σ̄(Δ)) (NaN without Δ).
+    /// σ_min(I − MΔ)/(1 + σ̄(M)σ̄(Δ)) (1 for the trivial Δ = 0).
     pub det_check: f64,
 }
 
@@ -66,8 +67,10 @@ const COARSE_TOL: f64 = 1e-6;
 
 /// Both μ bounds of `m` for `structure`.
 ///
-/// With repeated real blocks the upper bound is the mixed D,G bound ([`mu_upper`]) and no
-/// lower bound is computed (`lower = 0`, `delta = None`, `det_check = NaN`).
+/// With repeated real blocks the upper bound is the mixed D,G bound ([`mu_upper`]) and the
+/// lower bound is [`mu_lower`](crate::mu_lower)'s mixed search (Δ real on the real blocks, certified; it can
+/// fall below μ when the worst real values are interior to the box, and is 0 when no real
+/// value destabilizes, as real μ often is for complex M without complex blocks).
 ///
 /// # Errors
 /// As [`mu_upper`]: `m` must fit the structure and be finite.
@@ -130,14 +133,15 @@ pub fn mussv_with(
             d_right,
             g,
         } = upper_from(m, s, None)?;
+        let lower = mixed::mixed_lower(m, s, opts.restarts, value.min(sigma_max(m)))?;
         return Ok(MuBounds {
             upper: value,
-            lower: 0.0,
+            lower: lower.value,
             d,
             d_right,
             g,
-            delta: None,
-            det_check: f64::NAN,
+            delta: Some(lower.delta),
+            det_check: lower.det_check,
         });
     }
     let (p, q) = s.m_shape();

@@ -28,9 +28,9 @@ pub enum Block {
     },
     /// A repeated complex scalar δ·I_k.
     RepeatedComplex(usize),
-    /// A repeated real scalar δ·I_k, δ ∈ ℝ. The bounds currently treat it as complex (see
-    /// [`crate::mussv()`]): the upper bound stays valid (μ over a real block ≤ μ over a complex
-    /// one) but is conservative, and no lower bound is computed.
+    /// A repeated real scalar δ·I_k, δ ∈ ℝ. The upper bound is the mixed D,G bound (M square
+    /// with square blocks; otherwise the block is treated as complex, valid but conservative),
+    /// the lower bound a certified search with real δ (see [`crate::mussv()`]).
     RepeatedReal(usize),
 }
 

@@ -262,6 +262,8 @@ proptest! {
         let up = mu_upper(&DMatrix::from_element(1, 1, z), &s).unwrap();
         let want = if real { re.abs() } else { 0.0 };
         prop_assert!((up.value - want).abs() <= 1e-9 * re.abs().max(1.0), "{} vs {want}", up.value);
+        let lo = mu_lower(&DMatrix::from_element(1, 1, z), &s, 2).unwrap();
+        prop_assert!((lo.value - want).abs() <= 1e-12 * re.abs().max(1.0), "lower {} vs {want}", lo.value);
     }
 }
 
@@ -339,5 +341,35 @@ proptest! {
     #[ignore = "known failure: the D,G optimizer stalls up to ~4e-5 above the optimum when a repeated 2×2 block (real or complex) makes D a matrix, so two runs disagree beyond 2e-6"]
     fn mixed_repeated_block_homogeneous(k in prop::sample::select(vec![1usize, 3]), v in prop::collection::vec(-1.0f64..1.0, 72), w in prop::collection::vec(-1.0f64..1.0, 72), alpha in -3.0f64..3.0) {
         mixed_case(k, &v, &w, alpha)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The mixed lower bound: below the mixed upper bound and the complexified lower bound's
+    /// upper bound, Δ real on the real blocks and in the structure, I − MΔ singular.
+    #[test]
+    fn mixed_lower_certified_real_and_below_upper(k in 0usize..4, v in prop::collection::vec(-1.0f64..1.0, 72)) {
+        let s = &mixed_structures()[k];
+        let (p, q) = s.m_shape();
+        let m = matrix(p, q, &v);
+        let b = mussv(&m, s).unwrap();
+        let up_c = mu_upper(&m, &complexified(s)).unwrap();
+        prop_assert!(b.lower <= b.upper * (1.0 + 1e-9), "lower {} > upper {}", b.lower, b.upper);
+        prop_assert!(b.lower <= up_c.value * (1.0 + 1e-9));
+        let d = b.delta.as_ref().unwrap();
+        if b.lower > 0.0 {
+            prop_assert!(b.det_check <= 1e-10, "det check {}", b.det_check);
+            prop_assert!(in_structure(s, d));
+            prop_assert!((d.singular_values().max() * b.lower - 1.0).abs() < 1e-9);
+            for (i, blk) in s.blocks().iter().enumerate() {
+                if matches!(blk, Block::RepeatedReal(_)) {
+                    let off: usize = s.blocks()[..i].iter().map(|x| x.shape().0).sum();
+                    let offc: usize = s.blocks()[..i].iter().map(|x| x.shape().1).sum();
+                    prop_assert_eq!(d[(off, offc)].im, 0.0);
+                }
+            }
+        }
     }
 }
