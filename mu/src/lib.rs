@@ -1,6 +1,7 @@
 //! Structured singular value μ_Δ(M): a D-scaled upper bound with its scaling, a power-iteration
 //! lower bound with the destabilizing perturbation Δ (det(I − MΔ) = 0), both certified by
-//! direct evaluation, frequency sweeps, and μ-synthesis by D-K iteration ([`musyn()`]).
+//! direct evaluation, frequency sweeps, robust stability margins with the destabilizing
+//! perturbation ([`robstab()`]), and μ-synthesis by D-K iteration ([`musyn()`]).
 #![deny(missing_docs)]
 
 mod error;
@@ -10,6 +11,7 @@ pub mod dscale;
 pub mod lower;
 pub mod mussv;
 pub mod musyn;
+pub mod robstab;
 pub mod structure;
 pub mod sweep;
 pub mod upper;
@@ -20,6 +22,7 @@ pub use mussv::{MuBounds, mussv};
 pub use mussv::{MussvOptions, mussv_with};
 pub use musyn::{DkIteration, Musyn, MusynOptions, musyn};
 pub use num_complex::Complex64;
+pub use robstab::{RobustStability, WorstPerturbation, robstab};
 pub use structure::{Block, BlockStructure};
 pub use sweep::MuPeak;
 pub use sweep::{MuSweep, mu_sweep, mu_sweep_frd};
