@@ -8,7 +8,8 @@
 //! `diag(D̂_L, I) P diag(D̂_R⁻¹, I)` ([`robctl_hinf::hinfsyn`], γ by bisection, every γ
 //! verified on the closed loop); the μ upper bound of `F_l(P, K)` (the unscaled closed loop)
 //! is swept over the grid; the D-step fits the new pointwise scalings ([`fit_dscales`], order
-//! chosen by the bound it reaches). Iteration 0 uses D = I, so it is plain H∞ synthesis.
+//! chosen by the bound it reaches). Iteration 0 uses D = I, so it is plain H∞ synthesis,
+//! unless initial scalings are given ([`MusynOptions::initial_dscales`]).
 //!
 //! Robustness. D-K is not convex jointly and can diverge, typically because a low-order fit
 //! of the scalings is poor where μ peaks. So: (1) the orders are chosen by the bound they
@@ -53,6 +54,10 @@ pub struct MusynOptions {
     /// best one with `dscale.max_order` raised by one each time, up to this (default 8; set
     /// it to `dscale.max_order` to keep a fixed order, as a protocol may prescribe).
     pub max_dscale_order: usize,
+    /// The scalings of iteration 0, one SISO `dᵢ(s)` per block, stable and minimum phase
+    /// (default `None`: D = I, plain H∞ synthesis). A warm start from an earlier design or a
+    /// published scaling, as the initial D of the μ-Tools `dkit`; D-K then goes on from there.
+    pub initial_dscales: Option<Vec<StateSpace>>,
 }
 
 impl MusynOptions {
@@ -77,6 +82,7 @@ impl MusynOptions {
             },
             gamma_backoff: 1.0,
             max_dscale_order: 8,
+            initial_dscales: None,
         }
     }
 }
@@ -92,7 +98,7 @@ pub struct DkIteration {
     pub mu_peak: f64,
     /// Where it peaks (rad/s).
     pub mu_peak_freq: f64,
-    /// The peak μ lower bound on the grid (0 with real blocks).
+    /// The peak μ lower bound on the grid.
     pub mu_lower_peak: f64,
     /// The orders of the D-scales this K-step used (one per block).
     pub d_orders: Vec<usize>,
@@ -289,7 +295,11 @@ pub fn musyn(
             found: format!("{}×{}", plant.nz(), plant.nw()),
         });
     }
-    let (first, gamma0) = k_step(plant, structure, DScales::identity(structure)?, opts)?;
+    let d0 = match &opts.initial_dscales {
+        None => DScales::identity(structure)?,
+        Some(fits) => initial(structure, fits)?,
+    };
+    let (first, gamma0) = k_step(plant, structure, d0, opts)?;
     let mut history = vec![record(0, gamma0, &first, f64::NAN)];
     let mut best = first;
     let mut best_iteration = 0;
@@ -385,6 +395,44 @@ pub fn musyn(
         dscales: best.dscales,
         history,
         stopped,
+    })
+}
+
+/// The user's initial scalings, checked: one SISO system per block, each stable with a stable
+/// inverse (a D-scale and its inverse both enter the scaled plant).
+fn initial(structure: &BlockStructure, fits: &[StateSpace]) -> Result<DScales> {
+    let bad = |why: String| Error::Argument {
+        what: "MusynOptions::initial_dscales".into(),
+        why,
+    };
+    if fits.len() != structure.len() {
+        return Err(bad(format!(
+            "{} scalings for {} blocks",
+            fits.len(),
+            structure.len()
+        )));
+    }
+    for (i, f) in fits.iter().enumerate() {
+        if f.nu() != 1 || f.ny() != 1 || f.time().is_discrete() {
+            return Err(bad(format!(
+                "scaling {i} is not a continuous-time SISO system"
+            )));
+        }
+        let inv = f
+            .inv()
+            .map_err(|e| bad(format!("scaling {i} is not invertible: {e}")))?;
+        if !f.is_stable()? || !inv.is_stable()? {
+            return Err(bad(format!(
+                "scaling {i} must be stable and minimum phase (its inverse enters the plant)"
+            )));
+        }
+    }
+    Ok(DScales {
+        orders: fits.iter().map(StateSpace::nx).collect(),
+        fits: fits.to_vec(),
+        fitted_bound: f64::NAN,
+        pointwise_peak: f64::NAN,
+        tried: Vec::new(),
     })
 }
 

@@ -4,15 +4,22 @@
 //!
 //! G(s) = 1/(75 s + 1) [87.8 −86.4; 108.2 −109.6], w_I(s) = (s + 0.2)/(0.5 s + 1) on each
 //! input, w_P(s) = 0.5 (10 s + 1)/(10 s + 10⁻⁵) on each output (the book's integrator moved to
-//! 10⁻⁶ rad/s). Δ = diag(δ₁, δ₂, Δ_P), Δ_P a full 2×2 performance block. The book's D-K
-//! iteration reaches peak μ = 0.974 after three iterations (robust performance achieved); a
-//! correct D-K must reach μ < 1 as well.
+//! 10⁻⁶ rad/s). Δ = diag(δ₁, δ₂, Δ_P), Δ_P a full 2×2 performance block, on the book's grid
+//! logspace(−3, 3, 61).
+//!
+//! What the book reports (Table 8.2 and the script of §8.12.4 that produced it): three D-K
+//! iterations with 4th-order D fits give γ = 1.1823, 1.0238, 1.0189 and peak μ = 1.1818,
+//! 1.0238, 1.0189, so its D-K alone does not reach robust performance. μ < 1 comes from the
+//! "μ-optimal" scaling (8.144), d(s) = 2·10⁻³ (s + 1000)(s + 0.25)(s + 0.054) /
+//! ((s + 0.013)(s² + 1.34 s + 0.7625)) on both uncertainty channels, refined by hand after
+//! further iterations: one H∞ step with it gives γ = μ = 0.9737 (μ-tools `hinfsyn`, γ
+//! bisection to an absolute 0.001).
 #![allow(clippy::unwrap_used)]
 
 use nalgebra::{DMatrix, dmatrix};
-use robctl_hinf::GeneralizedPlant;
-use robctl_lti::{StateSpace, append};
-use robctl_mu::{BlockStructure, MusynOptions, musyn};
+use robctl_hinf::{GeneralizedPlant, HinfOptions, hinfsyn};
+use robctl_lti::{StateSpace, append, tf};
+use robctl_mu::{BlockStructure, MusynOptions, mu_sweep_frd, musyn, robstab, scale_plant};
 
 fn siso(a: f64, b: f64, c: f64, d: f64) -> StateSpace {
     StateSpace::new(dmatrix![a], dmatrix![b], dmatrix![c], dmatrix![d]).unwrap()
@@ -48,18 +55,24 @@ fn plant() -> GeneralizedPlant {
     GeneralizedPlant::new(p, 2, 2).unwrap()
 }
 
-#[test]
-#[ignore = "known failure (issue #7): our D-K plateaus at peak μ ≈ 1.013 (book: 0.974); run with --ignored"]
-fn skogestad_distillation_reaches_robust_performance() {
-    let p = plant();
-    let s = BlockStructure::from_blk(&[[1, 1], [1, 1], [2, 2]]).unwrap();
-    // The book's grid: logspace(-3, 3, 61).
+/// The plant, Δ = diag(δ₁, δ₂, Δ_P), and D-K options on the book's grid logspace(−3, 3, 61).
+/// The plant's D12/D21 are exact identities: a tight rank test is safe here.
+fn problem() -> (GeneralizedPlant, BlockStructure, MusynOptions) {
     let w: Vec<f64> = (0..61)
         .map(|k| 10f64.powf(-3.0 + 6.0 * k as f64 / 60.0))
         .collect();
     let mut o = MusynOptions::new(w);
-    // The plant's D12/D21 are exact identities: a tight rank test is safe here.
     o.hinf.assumptions.rank_tol = 1e-12;
+    let s = BlockStructure::from_blk(&[[1, 1], [1, 1], [2, 2]]).unwrap();
+    (plant(), s, o)
+}
+
+/// Whether our D-K, started from D = I with the default options, finds robust performance on
+/// its own, which the book's D-K did not (it needed the hand-refined scaling (8.144)).
+#[test]
+#[ignore = "known failure (issue #7): D-K from D = I plateaus at peak μ 1.0122 after 10 iterations (1.0066 after 20); the optimum is ≤ 0.9734 (test below); run with --ignored"]
+fn skogestad_distillation_dk_alone_reaches_robust_performance() {
+    let (p, s, o) = problem();
     let r = musyn(&p, &s, &o).unwrap();
     for h in &r.history {
         eprintln!(
@@ -81,7 +94,7 @@ fn skogestad_distillation_reaches_robust_performance() {
         "γ₀ = {}",
         r.history[0].gamma
     );
-    // The H∞ design (D = I) does not achieve robust performance; the book's D-K does.
+    // The H∞ design (D = I) does not achieve robust performance.
     assert!(
         r.history[0].mu_peak > 1.0,
         "μ with D = I: {}",
@@ -104,19 +117,17 @@ fn skogestad_distillation_reaches_robust_performance() {
     );
 }
 
-/// What does hold: never worse than D = I, the returned iterate is the best one, and μ of
-/// each iterate is bounded by its K-step's γ (a scaled H∞ norm bounds μ).
+/// What does hold: never worse than D = I, the returned iterate is the best one, μ of each
+/// iterate is bounded by its K-step's γ (a scaled H∞ norm bounds μ), and with its default
+/// budget of 10 iterations our D-K ends at least as low as the book's three (1.0189).
+/// Measured: 1.1796, 1.0374, 1.0334, 1.0283, … 1.0122, slower per iteration than the book's
+/// (1.0238 after its first D-step) but lower at the end.
 #[test]
 fn skogestad_distillation_dk_is_monotone_in_its_best() {
-    let p = plant();
-    let s = BlockStructure::from_blk(&[[1, 1], [1, 1], [2, 2]]).unwrap();
-    let w: Vec<f64> = (0..61)
-        .map(|k| 10f64.powf(-3.0 + 6.0 * k as f64 / 60.0))
-        .collect();
-    let mut o = MusynOptions::new(w);
-    o.hinf.assumptions.rank_tol = 1e-12;
-    o.max_iterations = 3;
+    let (p, s, o) = problem();
     let r = musyn(&p, &s, &o).unwrap();
+    let mus: Vec<f64> = r.history.iter().map(|h| h.mu_peak).collect();
+    eprintln!("peak μ per iteration: {mus:.4?}; stopped: {}", r.stopped);
     assert!(
         (r.history[0].gamma - 1.1798).abs() < 0.002,
         "γ₀ = {}",
@@ -130,4 +141,104 @@ fn skogestad_distillation_dk_is_monotone_in_its_best() {
             .all(|h| h.mu_peak <= h.gamma * (1.0 + 1e-6))
     );
     assert!(r.closed_loop.is_stable().unwrap());
+    assert!(
+        r.mu_peak <= 1.0189,
+        "peak μ {} above the book's three-iteration D-K (1.0189)",
+        r.mu_peak
+    );
+}
+
+fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut r = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            r[i + j] += x * y;
+        }
+    }
+    r
+}
+
+/// The book's μ-optimal scaling (8.144), d(s) = 2e-3 (s + 1000)(s + 0.25)(s + 0.054) /
+/// ((s + 0.013)(s + 0.67 ± 0.56j)).
+fn book_dscale() -> StateSpace {
+    let num: Vec<f64> = poly_mul(&poly_mul(&[1.0, 1000.0], &[1.0, 0.25]), &[1.0, 0.054])
+        .iter()
+        .map(|c| 2e-3 * c)
+        .collect();
+    let den = poly_mul(&[1.0, 0.013], &[1.0, 1.34, 0.67 * 0.67 + 0.56 * 0.56]);
+    tf(&num, &den).unwrap().to_ss().unwrap()
+}
+
+/// D-K warm-started from the book's scaling (8.144) (`initial_dscales`, as the μ-Tools `dkit`
+/// takes an initial D): robust performance from iteration 0 on, and the best iterate is never
+/// worse. Measured: 0.9743, 0.9752, 1.0038 (a refit from the best after a worse iterate), so
+/// the best is iteration 0; D-K from D = I stalls at 1.01 instead (test above), which shows the
+/// iteration has more than one fixed point and D = I leads to the worse one here.
+#[test]
+fn skogestad_distillation_dk_from_the_book_dscale_keeps_robust_performance() {
+    let (p, s, mut o) = problem();
+    o.max_iterations = 3;
+    let d = book_dscale();
+    o.initial_dscales = Some(vec![d.clone(), d, StateSpace::gain(dmatrix![1.0]).unwrap()]);
+    let r = musyn(&p, &s, &o).unwrap();
+    let mus: Vec<f64> = r.history.iter().map(|h| h.mu_peak).collect();
+    eprintln!("from the book's D: peak μ per iteration {mus:.4?}");
+    assert_eq!(r.history[0].d_orders, vec![3, 3, 0]);
+    assert!(r.history[0].mu_peak < 1.0 && r.mu_peak <= r.history[0].mu_peak);
+    assert!(r.closed_loop.is_stable().unwrap());
+    // A non-minimum-phase scaling is refused: its inverse would enter the plant unstable.
+    let nmp = tf(&[1.0, -1.0], &[1.0, 2.0]).unwrap().to_ss().unwrap();
+    o.initial_dscales = Some(vec![
+        nmp.clone(),
+        nmp,
+        StateSpace::gain(dmatrix![1.0]).unwrap(),
+    ]);
+    let e = musyn(&p, &s, &o).unwrap_err().to_string();
+    assert!(e.contains("minimum phase"), "{e}");
+}
+
+/// The book's μ-optimal design: one K-step with its D-scale (8.144) reaches robust
+/// performance, and our γ-optimal K-step lands where the book's does. The book's γ comes from
+/// a bisection to an absolute 0.001, printed to 4 decimals: γ_book ∈ [γ_opt, γ_opt + 0.001]
+/// ± 0.00005, so our γ_opt (bisected here to 1e-6 relative) must be in
+/// [0.9737 − 0.00105, 0.9737 + 0.00005].
+#[test]
+fn skogestad_distillation_book_dscale_reaches_robust_performance() {
+    let (p, s, o) = problem();
+    let w = o.freqs;
+    let d = book_dscale();
+    let one = StateSpace::gain(dmatrix![1.0]).unwrap();
+    let pd = scale_plant(&p, &s, &[d.clone(), d, one]).unwrap();
+    let mut ho = HinfOptions {
+        rtol: 1e-6,
+        ..HinfOptions::default()
+    };
+    ho.assumptions.rank_tol = 1e-12;
+    let sol = hinfsyn(&pd, &ho).unwrap();
+    assert!(
+        sol.gamma >= 0.9737 - 0.00105 && sol.gamma <= 0.9737 + 0.00005,
+        "γ_opt with the book's D = {} (book 0.9737)",
+        sol.gamma
+    );
+    // μ of the unscaled closed loop: below 1 (robust performance), bounded by γ, and certified
+    // by the lower bound at the peak.
+    let cl = p.sys().lft(&sol.k).unwrap();
+    assert!(cl.is_stable().unwrap());
+    let sw = mu_sweep_frd(&cl.freqresp(&w).unwrap(), &s).unwrap();
+    assert!(sw.peak_upper() < 1.0, "peak μ {}", sw.peak_upper());
+    assert!(sw.peak_upper() <= sol.gamma * (1.0 + 1e-6));
+    assert!(sw.peak_lower() >= sw.peak_upper() * (1.0 - 1e-3));
+    // The same as a robust-performance margin (RP ⇔ margin > 1), with the worst Δ realized.
+    let rp = robstab(&cl, &s, &w).unwrap();
+    assert!(rp.margin_lower > 1.0, "RP margin {}", rp.margin_lower);
+    let worst = rp.worst.as_ref().unwrap();
+    assert!(worst.det_check < 1e-10 && worst.realization_error < 1e-10);
+    eprintln!(
+        "book D: γ {:.5}, peak μ {:.5} (lower {:.5}) at {:.4} rad/s, K order {}",
+        sol.gamma,
+        sw.peak_upper(),
+        sw.peak_lower(),
+        sw.peak_freq(),
+        sol.k.nx()
+    );
 }
