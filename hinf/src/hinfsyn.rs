@@ -28,6 +28,7 @@
 //! controllers the one with the smallest `‖F_l‖∞` is returned.
 
 pub(crate) mod controller;
+mod discrete;
 pub(crate) mod normalize;
 mod riccati;
 mod search;
@@ -76,6 +77,46 @@ pub struct HinfOptions {
     pub regularize: Option<f64>,
     /// Tolerances of the assumption checks.
     pub assumptions: AssumptionOptions,
+    /// The controller formula for discrete-time plants (default
+    /// [`DiscreteFormula::Direct`]); ignored for continuous-time plants.
+    pub discrete_formula: DiscreteFormula,
+}
+
+/// Which central controller [`hinfsyn`] returns for a discrete-time plant. Both are verified
+/// in discrete time, and γ (found on the bilinear image, where the existence conditions are
+/// the same) does not depend on the choice; the controllers differ (the central controller
+/// of one problem is not the bilinear image of the other's).
+///
+/// # Example
+/// ```
+/// use nalgebra::dmatrix;
+/// use robctl_hinf::{DiscreteFormula, GeneralizedPlant, HinfOptions, hinfsyn};
+/// use robctl_lti::{StateSpace, TimeBase};
+/// // x⁺ = 1.2x + 0.5w + u (unstable), z = [x; u], y = x + w, sample time 0.1 s.
+/// let sys = StateSpace::with_time(dmatrix![1.2], dmatrix![0.5, 1.0],
+///                                 dmatrix![1.0; 0.0; 1.0],
+///                                 dmatrix![0.0, 0.0; 0.0, 1.0; 1.0, 0.0],
+///                                 TimeBase::discrete(0.1)?)?;
+/// let p = GeneralizedPlant::new(sys, 1, 1)?;
+/// for f in [DiscreteFormula::Direct, DiscreteFormula::Bilinear] {
+///     let opts = HinfOptions { gamma: Some(2.0), discrete_formula: f, ..HinfOptions::default() };
+///     let sol = hinfsyn(&p, &opts)?;
+///     assert!(sol.k.time().is_discrete() && sol.closed_loop.is_stable()?);
+///     assert!(sol.verified_norm < 2.0);
+/// }
+/// # Ok::<(), robctl_hinf::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DiscreteFormula {
+    /// The discrete central controller of Green & Limebeer (1995) §8.3–8.4 by its direct
+    /// formulas (two DAREs, as SLICOT `SB10DD`); if they fail at the final γ (a Cholesky
+    /// factor of an existence condition lost to rounding next to the optimum), the
+    /// bilinear-route controller is returned instead and the history says so.
+    #[default]
+    Direct,
+    /// The continuous central controller of the bilinear image, mapped back by the inverse
+    /// bilinear transform.
+    Bilinear,
 }
 
 impl Default for HinfOptions {
@@ -89,6 +130,7 @@ impl Default for HinfOptions {
             verify_rtol: 1e-6,
             regularize: None,
             assumptions: AssumptionOptions::default(),
+            discrete_formula: DiscreteFormula::Direct,
         }
     }
 }
@@ -119,9 +161,13 @@ pub struct HinfSolution {
     pub gamma_bracket: (f64, f64),
     /// `‖F_l(P, K)‖∞` computed independently by `robctl_lti::hinfnorm_with`; `≤ γ(1 + tol)`.
     pub verified_norm: f64,
-    /// `X∞` at `gamma` (invariant under the `D12`/`D21` scaling).
+    /// `X∞` at `gamma` (invariant under the `D12`/`D21` scaling). For a discrete plant with
+    /// the direct formulas ([`DiscreteFormula::Direct`]), the `X` of the full-information
+    /// DARE (SLICOT `SB10DD`'s `X`); with the bilinear route, that of the continuous image.
     pub x_inf: DMatrix<f64>,
-    /// `Y∞` at `gamma`.
+    /// `Y∞` at `gamma`. For a discrete plant with the direct formulas, the `Z` of the
+    /// transformed problem's filter DARE (`SB10DD`'s `Z`); with the bilinear route, the
+    /// continuous image's `Y∞`.
     pub y_inf: DMatrix<f64>,
     /// Every γ tried, in order.
     pub history: Vec<GammaTrial>,
@@ -201,11 +247,13 @@ fn verify(
 ///
 /// `D11 ≠ 0` and `D22 ≠ 0` are handled (Glover–Doyle general formulas; loop shifting).
 ///
-/// Discrete-time plants are solved through the bilinear transform `s = (z − 1)/(z + 1)`, which
-/// preserves stability and every H∞ norm, so the optimal γ is the same: the γ-iteration runs
-/// on the continuous image, each controller is mapped back and verified IN DISCRETE TIME on
-/// `p` (Schur-stable closed loop, norm on the unit circle), γ raised when that check fails;
-/// `x_inf`, `y_inf` and the bracket are those of the continuous image.
+/// Discrete-time plants: the γ-iteration runs on the bilinear image `s = (z − 1)/(z + 1)`,
+/// which preserves stability and every H∞ norm, so the existence conditions and the optimal
+/// γ are the same (the bracket is that of the image). The controller at the final γ is, by
+/// default, the discrete central controller of the direct formulas (Green & Limebeer §8.3–8.4,
+/// as SLICOT `SB10DD`; [`DiscreteFormula`]), else the continuous one mapped back; either is
+/// verified IN DISCRETE TIME on `p` (Schur-stable closed loop, norm on the unit circle), γ
+/// raised when that check fails.
 ///
 /// # Errors
 /// [`Error::Assumption`] naming A1–A4 when a standing assumption fails;
@@ -229,6 +277,7 @@ fn verify(
 /// # Ok::<(), robctl_hinf::Error>(())
 /// ```
 #[doc(alias = "SB10AD")]
+#[doc(alias = "SB10DD")]
 #[doc(alias = "SB10FD")]
 pub fn hinfsyn(p: &GeneralizedPlant, opts: &HinfOptions) -> Result<HinfSolution> {
     check_options(opts)?;
@@ -266,11 +315,6 @@ fn synthesize(
     // A discrete `orig` is checked on its bilinear image (`p`), with the message saying so.
     check_assumptions(orig.unwrap_or(p), &opts.assumptions)?;
     let target = orig.unwrap_or(p);
-    let where_ = if orig.is_some() {
-        " in discrete time (controller mapped back by the inverse bilinear transform)"
-    } else {
-        ""
-    };
     let n = normalize::normalize(p)?;
     let mut history = Vec::new();
     let y_failed_last = std::cell::Cell::new(false);
@@ -404,9 +448,42 @@ fn synthesize(
                 None => continue,
             }
         }
-        let k = controller::central(&n, &ric, gamma)
-            .and_then(|k0| controller::to_original(&n, &k0))
-            .and_then(|k| back_to(orig, k));
+        // For a discrete plant, the direct discrete formulas first (DiscreteFormula::Direct).
+        let direct = match orig {
+            Some(pd) if opts.discrete_formula == DiscreteFormula::Direct => {
+                match discrete::central(pd, gamma, opts.psd_tol) {
+                    Ok(d) => Some(d),
+                    Err(e) => {
+                        history.push(GammaTrial {
+                            gamma,
+                            accepted: false,
+                            why: format!(
+                                "direct discrete formulas: {e}; the bilinear-route controller instead"
+                            ),
+                        });
+                        None
+                    }
+                }
+            }
+            _ => None,
+        };
+        let where_ = match (orig, &direct) {
+            (None, _) => "",
+            (Some(_), Some(_)) => " in discrete time (direct discrete formulas)",
+            (Some(_), None) => {
+                " in discrete time (controller mapped back by the inverse bilinear transform)"
+            }
+        };
+        let (k, x_inf, y_inf) = match direct {
+            Some(d) => (Ok(d.k), d.x, d.z),
+            None => (
+                controller::central(&n, &ric, gamma)
+                    .and_then(|k0| controller::to_original(&n, &k0))
+                    .and_then(|k| back_to(orig, k)),
+                ric.x.clone(),
+                ric.y.clone(),
+            ),
+        };
         let k = match k {
             Ok(k) => k,
             Err(e) => {
@@ -441,8 +518,8 @@ fn synthesize(
                     gamma,
                     gamma_bracket: bracket,
                     verified_norm: norm,
-                    x_inf: ric.x.clone(),
-                    y_inf: ric.y.clone(),
+                    x_inf,
+                    y_inf,
                     history: Vec::new(),
                 };
                 if opts.gamma.is_some() || (!at_edge && edge.is_none()) {

@@ -22,6 +22,6 @@ pub use assumptions::{AssumptionOptions, check_assumptions};
 pub use augw::{augw, mixsyn};
 pub use error::{Error, Result};
 pub use h2syn::{H2Solution, h2syn};
-pub use hinfsyn::{GammaTrial, HinfOptions, HinfSolution, hinfsyn};
+pub use hinfsyn::{DiscreteFormula, GammaTrial, HinfOptions, HinfSolution, hinfsyn};
 pub use lqr::{QuadraticGain, lqe, lqr};
 pub use plant::GeneralizedPlant;

@@ -1,17 +1,14 @@
 //! SLICOT SB10DD example (`shared/benchmarks/slicot-examples/{data,results}/SB10DD.*`):
 //! discrete-time H∞ at the fixed γ = 111.294 (6 states, 5 inputs, 5 outputs,
-//! ncon = nmeas = 2, D11 ≠ 0, D22 ≠ 0). Our discrete hinfsyn goes through the bilinear
-//! transform (which preserves every H∞ norm exactly), SB10DD uses the direct discrete
-//! Riccati formulas; the test checks what both must share: at this γ the existence conditions
-//! hold and the controller stabilizes with ‖F_l(P, K)‖∞ < γ, checked here in discrete time,
-//! and the published controller does the same on our closed-loop computation. The published
-//! matrices themselves are compared by frequency response on the unit circle in an ignored
-//! known-failure test (different central controller, numbers in the ignore reason).
+//! ncon = nmeas = 2, D11 ≠ 0, D22 ≠ 0). At a fixed γ our discrete hinfsyn uses the direct
+//! formulas of Green & Limebeer, as SB10DD does, so the published controller matrices are
+//! compared entry by entry; the closed loops of ours and of the printed controller are checked
+//! in discrete time, and the optimal γ lies below the example's.
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
 use nalgebra::DMatrix;
-use robctl_hinf::{GeneralizedPlant, HinfOptions, hinfsyn};
+use robctl_hinf::{DiscreteFormula, GeneralizedPlant, HinfOptions, hinfsyn};
 use robctl_lti::{Complex64, StateSpace, TimeBase, hinfnorm};
 
 fn path(rel: &str) -> std::path::PathBuf {
@@ -86,9 +83,9 @@ fn sb10dd_example_fixed_gamma_controller() {
     let cl = p.sys().lft(&sol.k).unwrap();
     assert!(cl.is_stable().unwrap(), "closed loop not Schur stable");
     let norm = hinfnorm(&cl).unwrap().value;
-    // γ is only 7e-6 above the optimum (111.29319, the other test), where the central
-    // controller is ill-conditioned (I − γ⁻²Y∞X∞ nearly singular): the computed closed loop
-    // exceeds γ by rounding, within the verification tolerance 1e-6 of hinfsyn.
+    // γ is only 7e-6 above the optimum (111.29319, the last test), where the central
+    // controller is ill-conditioned: the computed closed loop may exceed γ by rounding, within
+    // the verification tolerance 1e-6 of hinfsyn.
     println!("ours: ‖F_l(P,K)‖∞ = {norm:.6}, γ = {gamma}");
     assert!(norm <= gamma * (1.0 + 1e-6));
 
@@ -120,17 +117,14 @@ fn published_controller(n: usize, ncon: usize, nmeas: usize) -> StateSpace {
     .unwrap()
 }
 
-/// The published controller itself, by frequency response on the unit circle (a
-/// realization-independent comparison). Tolerance 1e-2: the printed 4-decimal matrices move
-/// the closed-loop norm by 0.5 % (first test), so a response agreeing to 1 % is "to printed
-/// precision" for this ill-conditioned near-optimal design.
+/// The published controller itself, entry by entry. The direct formulas (the default
+/// [`DiscreteFormula::Direct`]) are SB10DD's, in the plant's state coordinates, so the
+/// matrices are comparable as they stand: each entry must round to the printed one,
+/// `|ours − printed| ≤ ½·10⁻⁴`, with 10⁻⁹ more for the computation (at γ 7e-6 above the
+/// optimum the formulas are ill-conditioned: SB10DD's smallest reported rcond is 6.4e-6, which
+/// amplifies rounding of ~1e-16 to ~1e-11 relative, far below the print). The bilinear route's
+/// controller meets the same γ but is another controller; its distance is printed.
 #[test]
-#[ignore = "known failure: the bilinear-route controller is the image of the CONTINUOUS \
-            central controller, not SB10DD's discrete central controller; both meet γ = 111.294 \
-            (ours ‖F_l‖∞ = 111.294034, SB10DD's printed one 111.875) but their responses differ \
-            by 39–86 % (θ = 0: 0.861, 0.1: 0.714, 0.5: 0.434, 1: 0.403, 2: 0.385, 3: 0.807). \
-            Needs the direct discrete formulas of SB10DD. Run: cargo test -p robctl-hinf \
-            --test slicot_sb10dd -- --ignored --nocapture"]
 fn sb10dd_example_published_controller_reproduced() {
     let (p, gamma, n, ncon, nmeas) = example();
     let sol = hinfsyn(
@@ -141,19 +135,44 @@ fn sb10dd_example_published_controller_reproduced() {
         },
     )
     .unwrap();
-    let k_ref = published_controller(n, ncon, nmeas);
-    let mut worst: f64 = 0.0;
-    for &th in &[0.0, 0.1, 0.5, 1.0, 2.0, 3.0] {
-        let z = Complex64::from_polar(1.0, th);
-        let (mine, theirs) = (sol.k.evalfr(z).unwrap(), k_ref.evalfr(z).unwrap());
-        let rel = (&mine - &theirs).norm() / theirs.norm();
-        println!("θ = {th}: ‖K − K_SB10DD‖/‖K_SB10DD‖ = {rel:.3e}");
-        worst = worst.max(rel);
-    }
     assert!(
-        worst <= 1e-2,
-        "worst relative response difference {worst:.3e}"
+        sol.history
+            .iter()
+            .any(|t| t.accepted && t.why.contains("direct discrete formulas")),
+        "the direct formulas were not used: {:?}",
+        sol.history
     );
+    let k_ref = published_controller(n, ncon, nmeas);
+    for (name, ours, printed) in [
+        ("AK", sol.k.a(), k_ref.a()),
+        ("BK", sol.k.b(), k_ref.b()),
+        ("CK", sol.k.c(), k_ref.c()),
+        ("DK", sol.k.d(), k_ref.d()),
+    ] {
+        let diff = (ours - printed).amax();
+        println!("{name}: max |ours − printed| = {diff:.3e}");
+        assert!(
+            diff <= 0.5e-4 + 1e-9,
+            "{name} differs by {diff:.3e}:\n{ours:.6}"
+        );
+    }
+    let bilinear = hinfsyn(
+        &p,
+        &HinfOptions {
+            gamma: Some(gamma),
+            discrete_formula: DiscreteFormula::Bilinear,
+            ..HinfOptions::default()
+        },
+    )
+    .unwrap();
+    let z = Complex64::from_polar(1.0, 1.0);
+    let (b, r) = (bilinear.k.evalfr(z).unwrap(), k_ref.evalfr(z).unwrap());
+    println!(
+        "bilinear route at θ = 1: ‖K − K_SB10DD‖/‖K_SB10DD‖ = {:.3e}, ‖F_l‖∞ = {:.6}",
+        (&b - &r).norm() / r.norm(),
+        bilinear.verified_norm
+    );
+    assert!(bilinear.verified_norm <= gamma * (1.0 + 1e-6));
 }
 
 #[test]

@@ -1,0 +1,83 @@
+//! Discrete-time hinfsyn on random plants: the direct formulas (Green & Limebeer, as SLICOT
+//! SB10DD) give a Schur-stable closed loop below γ, checked here independently in discrete
+//! time, at the optimum and at a suboptimal γ; the bilinear route gives another controller
+//! meeting the same γ.
+
+#![allow(clippy::unwrap_used)] // tests: a panic is the failure report
+
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+use robctl_hinf::{DiscreteFormula, Error, GeneralizedPlant, HinfOptions, hinfsyn};
+use robctl_lti::{StateSpace, TimeBase, hinfnorm};
+
+fn config(cases: u32, seed: u64) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
+        ..ProptestConfig::default()
+    }
+}
+
+/// A random discrete plant (sample time 0.1) with `D12 = [R; I]`, `D21 = [R I]` (full rank)
+/// and random `D11`, `D22`; `A` is not required to be stable.
+fn random_plant(n: usize, nw: usize, nz: usize, v: &[f64]) -> GeneralizedPlant {
+    let (m, p) = (nw + 1, nz + 1);
+    let mut it = v.iter().copied().cycle();
+    let mut next = || it.next().unwrap_or(0.0);
+    let a = DMatrix::from_fn(n, n, |_, _| 0.8 * next());
+    let b = DMatrix::from_fn(n, m, |_, _| next());
+    let c = DMatrix::from_fn(p, n, |_, _| next());
+    let mut d = DMatrix::from_fn(p, m, |_, _| 0.3 * next());
+    d[(nz, nw)] = 0.2 * next();
+    d[(nz - 1, nw)] = 1.0;
+    d[(nz, nw - 1)] = 1.0;
+    let sys = StateSpace::with_time(a, b, c, d, TimeBase::discrete(0.1).unwrap()).unwrap();
+    GeneralizedPlant::new(sys, 1, 1).unwrap()
+}
+
+/// The closed loop of `k`, built and checked here: Schur stable, and its norm.
+fn closed_loop_norm(p: &GeneralizedPlant, k: &StateSpace) -> f64 {
+    let cl = p.sys().lft(k).unwrap();
+    assert!(cl.time().is_discrete());
+    assert!(cl.is_stable().unwrap(), "closed loop not Schur stable");
+    hinfnorm(&cl).unwrap().value
+}
+
+fn used_direct(h: &[robctl_hinf::GammaTrial]) -> bool {
+    h.iter()
+        .any(|t| t.accepted && t.why.contains("direct discrete formulas"))
+}
+
+proptest! {
+    #![proptest_config(config(24, 0xd15c_0e7e))]
+    #[test]
+    fn direct_discrete_controller_is_stabilizing_and_below_gamma(
+        n in 1usize..6, nw in 1usize..3, nz in 1usize..3,
+        v in proptest::collection::vec(-1.0f64..1.0, 64),
+    ) {
+        let p = random_plant(n, nw, nz, &v);
+        let sol = match hinfsyn(&p, &HinfOptions::default()) {
+            Ok(s) => s,
+            // Random data may violate A1/A3/A4 (rare): that must be reported, not hidden.
+            Err(Error::Assumption { .. }) => { prop_assume!(false); unreachable!() }
+            Err(e) => { prop_assert!(false, "unexpected error {}", e); unreachable!() }
+        };
+        let norm = closed_loop_norm(&p, &sol.k);
+        prop_assert!(norm <= sol.gamma * (1.0 + 1e-6), "‖F_l‖∞ = {} > γ = {}", norm, sol.gamma);
+        // At 1.2·γ_opt the existence conditions hold with margin: the direct formulas must
+        // succeed (no fallback), and the loop is strictly below that γ.
+        let g = 1.2 * sol.gamma;
+        let fixed = |f| HinfOptions { gamma: Some(g), discrete_formula: f, ..HinfOptions::default() };
+        let direct = hinfsyn(&p, &fixed(DiscreteFormula::Direct)).unwrap();
+        prop_assert!(used_direct(&direct.history), "{:?}", direct.history);
+        prop_assert!(closed_loop_norm(&p, &direct.k) < g);
+        // X∞ and Z∞ of the direct formulas are positive semidefinite.
+        for x in [&direct.x_inf, &direct.y_inf] {
+            let lmin = x.clone().symmetric_eigenvalues().min();
+            prop_assert!(lmin >= -1e-9 * x.norm().max(1.0), "λ_min = {}", lmin);
+        }
+        let bilinear = hinfsyn(&p, &fixed(DiscreteFormula::Bilinear)).unwrap();
+        prop_assert!(!used_direct(&bilinear.history));
+        prop_assert!(closed_loop_norm(&p, &bilinear.k) < g);
+    }
+}
