@@ -28,7 +28,7 @@ pub struct QuadraticGain {
     pub residual: f64,
 }
 
-fn check_pd(r: &DMatrix<f64>, what: &str) -> Result<()> {
+pub(crate) fn check_pd(r: &DMatrix<f64>, what: &str) -> Result<()> {
     let ok = r.is_square() && (r + r.transpose()).scale(0.5).cholesky().is_some();
     if ok {
         Ok(())
