@@ -1,4 +1,5 @@
-//! H2-optimal output feedback (LQG in generalized-plant form) by two Riccati equations.
+//! H2-optimal output feedback (LQG in generalized-plant form) by two Riccati equations
+//! (continuous time here; discrete time in [`discrete`]).
 //!
 //! # References
 //! - J. C. Doyle, K. Glover, P. P. Khargonekar, B. A. Francis, "State-space solutions to
@@ -11,6 +12,8 @@
 //! `X2 = Ric(A, B2, C1ᵀC1, I, S = C1ᵀD12)`, `F2 = −(B2ᵀX2 + D12ᵀC1)`;
 //! `Y2 = Ric(Aᵀ, C2ᵀ, B1B1ᵀ, I, S = B1D21ᵀ)`, `L2 = −(Y2C2ᵀ + B1D21ᵀ)`;
 //! `K = (A + B2F2 + L2C2, −L2, F2, 0)`, then the loop shift for `D22` and the unscaling.
+
+mod discrete;
 
 use crate::assumptions::{AssumptionOptions, check_assumptions};
 use crate::error::{Error, Result};
@@ -28,20 +31,26 @@ pub struct H2Solution {
     pub closed_loop: StateSpace,
     /// `‖F_l(P, K)‖₂` computed by `robctl_lti::h2norm`.
     pub norm: f64,
-    /// The optimal value predicted by ZDG Thm 14.7, `√(tr(B1ᵀX2B1) + tr(F2Y2F2ᵀ))`; it agrees
-    /// with `norm` to `1e-6` relative (checked).
+    /// The optimal value predicted by the theory, `√(tr(B1ᵀX2B1) + tr(F2Y2F2ᵀ))` (ZDG Thm
+    /// 14.7) in continuous time, the full-information plus estimation cost of the discrete
+    /// formulas in discrete time; it agrees with `norm` to `1e-6` relative (checked; in
+    /// discrete time on the squares, with a floor of 1e-10 of the traces' magnitude for an
+    /// optimum at or near 0).
     pub predicted_norm: f64,
-    /// `X2` (control Riccati solution).
+    /// `X2` (control Riccati solution; a DARE's in discrete time).
     pub x2: DMatrix<f64>,
-    /// `Y2` (filter Riccati solution).
+    /// `Y2` (filter Riccati solution; a DARE's in discrete time).
     pub y2: DMatrix<f64>,
 }
 
-/// H2-optimal output-feedback controller of a generalized plant with `D11 = 0`.
+/// H2-optimal output-feedback controller of a generalized plant: continuous time with
+/// `D11 = 0` (ZDG Thm 14.7, as SLICOT `SB10HD`), or discrete time with any `D11` (two DAREs,
+/// as SLICOT `SB10ED`/`SB10SD`, whose controller has `D_K ≠ 0`; see `h2syn/discrete.rs`).
 ///
 /// # Errors
 /// [`Error::Assumption`] (A1–A4, see [`check_assumptions`]); [`Error::Argument`] when
-/// `D11 ≠ 0` (the closed-loop H2 norm would be infinite); [`Error::Verification`] when the
+/// `D11 ≠ 0` in continuous time (the closed-loop H2 norm would be infinite);
+/// [`Error::Verification`] when the
 /// closed loop is unstable or its H2 norm disagrees with the predicted optimum;
 /// [`Error::Lti`] from the Riccati solvers.
 ///
@@ -55,18 +64,23 @@ pub struct H2Solution {
 /// let sol = h2syn(&GeneralizedPlant::new(sys, 1, 1)?)?;
 /// assert!(sol.closed_loop.is_stable()?);
 /// assert!((sol.norm - sol.predicted_norm).abs() <= 1e-6 * sol.predicted_norm);
+/// // The same structure in discrete time (x⁺ = 1.2x + 0.5w + u, sample time 0.1 s).
+/// let sysd = StateSpace::with_time(dmatrix![1.2], dmatrix![0.5, 1.0], dmatrix![1.0; 0.0; 1.0],
+///                                  dmatrix![0.0, 0.0; 0.0, 1.0; 1.0, 0.0],
+///                                  robctl_lti::TimeBase::discrete(0.1)?)?;
+/// let sold = h2syn(&GeneralizedPlant::new(sysd, 1, 1)?)?;
+/// assert!(sold.k.time().is_discrete() && sold.closed_loop.is_stable()?);
+/// assert!((sold.norm - sold.predicted_norm).abs() <= 1e-6 * sold.predicted_norm);
 /// # Ok::<(), robctl_hinf::Error>(())
 /// ```
 #[doc(alias = "SB10HD")]
+#[doc(alias = "SB10ED")]
 pub fn h2syn(p: &GeneralizedPlant) -> Result<H2Solution> {
-    if p.sys().time().is_discrete() {
-        // The bilinear transform does not preserve the H2 norm, so hinfsyn's route is closed.
-        return Err(Error::NotImplemented(
-            "h2syn for discrete-time plants (SLICOT SB10ED); only continuous time is implemented"
-                .into(),
-        ));
-    }
     check_assumptions(p, &AssumptionOptions::default())?;
+    if p.sys().time().is_discrete() {
+        // The bilinear transform does not preserve the H2 norm: direct DARE formulas.
+        return discrete::h2syn_discrete(p);
+    }
     if p.d11().iter().any(|v| *v != 0.0) {
         return Err(Error::Argument {
             what: "plant (h2syn)".into(),

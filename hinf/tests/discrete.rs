@@ -1,7 +1,8 @@
 //! Discrete-time hinfsyn on random plants: the direct formulas (Green & Limebeer, as SLICOT
 //! SB10DD) give a Schur-stable closed loop below γ, checked here independently in discrete
 //! time, at the optimum and at a suboptimal γ; the bilinear route gives another controller
-//! meeting the same γ.
+//! meeting the same γ. The discrete H2 controller (SB10SD formulas) reaches its predicted
+//! optimum, and perturbing it does not lower the norm.
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
@@ -79,5 +80,52 @@ proptest! {
         let bilinear = hinfsyn(&p, &fixed(DiscreteFormula::Bilinear)).unwrap();
         prop_assert!(!used_direct(&bilinear.history));
         prop_assert!(closed_loop_norm(&p, &bilinear.k) < g);
+    }
+}
+
+/// `k` with every matrix entry perturbed by `eps` times a fixed pseudo-random pattern.
+fn perturbed(k: &StateSpace, eps: f64, seed: u64) -> StateSpace {
+    let mut s = seed;
+    let mut next = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut pert = |m: &DMatrix<f64>| m.map(|v| v + eps * (1.0 + v.abs()) * next());
+    StateSpace::with_time(pert(k.a()), pert(k.b()), pert(k.c()), pert(k.d()), k.time()).unwrap()
+}
+
+proptest! {
+    #![proptest_config(config(24, 0xd15c_0e72))]
+    /// Discrete h2syn: the closed-loop H2 norm (lti's h2norm, recomputed here) equals the
+    /// predicted optimum, and no perturbation of the controller lowers it (a first-order
+    /// decrease of size ~1e-5 would show; the second-order increase is ~1e-10).
+    #[test]
+    fn discrete_h2_controller_is_optimal(
+        n in 1usize..6, nw in 1usize..3, nz in 1usize..3,
+        v in proptest::collection::vec(-1.0f64..1.0, 64),
+    ) {
+        let p = random_plant(n, nw, nz, &v);
+        let sol = match robctl_hinf::h2syn(&p) {
+            Ok(s) => s,
+            Err(Error::Assumption { .. }) => { prop_assume!(false); unreachable!() }
+            Err(e) => { prop_assert!(false, "unexpected error {}", e); unreachable!() }
+        };
+        prop_assert!(sol.k.time().is_discrete());
+        let cl = p.sys().lft(&sol.k).unwrap();
+        prop_assert!(cl.is_stable().unwrap());
+        let norm = robctl_lti::h2norm(&cl).unwrap();
+        // 1e-9 relative, and 1e-12 absolute for an optimum of 0 (y measuring w exactly; the
+        // random plants' entries are O(1)).
+        prop_assert!((norm - sol.predicted_norm).abs() <= 1e-9 * norm + 1e-12,
+            "‖F_l‖₂ = {} vs predicted {}", norm, sol.predicted_norm);
+        for seed in 1..=6u64 {
+            let cl = p.sys().lft(&perturbed(&sol.k, 1e-5, seed)).unwrap();
+            if cl.is_stable().unwrap() {
+                let other = robctl_lti::h2norm(&cl).unwrap();
+                prop_assert!(other >= norm * (1.0 - 1e-9) - 1e-12, "perturbed {} < optimal {}", other, norm);
+            }
+        }
     }
 }

@@ -7,69 +7,26 @@
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
-use nalgebra::DMatrix;
+#[path = "common/slicot_example.rs"]
+mod slicot_example;
+
 use robctl_hinf::{DiscreteFormula, GeneralizedPlant, HinfOptions, hinfsyn};
-use robctl_lti::{Complex64, StateSpace, TimeBase, hinfnorm};
-
-fn path(rel: &str) -> std::path::PathBuf {
-    std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/benchmarks/slicot-examples/"
-    ))
-    .join(rel)
-}
-
-fn numbers(line: &str) -> Vec<f64> {
-    line.split_whitespace()
-        .filter_map(|t| t.replace('D', "E").parse().ok())
-        .collect()
-}
-
-fn take(lines: &mut impl Iterator<Item = Vec<f64>>, r: usize, c: usize) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = (0..r).map(|_| lines.next().unwrap()).collect();
-    DMatrix::from_fn(r, c, |i, j| rows[i][j])
-}
-
-fn result_matrix(text: &str, title: &str, r: usize, c: usize) -> DMatrix<f64> {
-    let mut it = text
-        .lines()
-        .skip_while(|l| !l.contains(title))
-        .skip(1)
-        .map(numbers)
-        .filter(|v| !v.is_empty());
-    take(&mut it, r, c)
-}
+use robctl_lti::{Complex64, TimeBase, hinfnorm};
+use slicot_example::{entry_diffs, plant};
 
 /// The plant (sample time 1: SB10DD has none; H∞ norms do not depend on it) and γ.
-fn example() -> (GeneralizedPlant, f64, usize, usize, usize) {
-    let dat = std::fs::read_to_string(path("data/SB10DD.dat")).unwrap();
-    let mut lines = dat.lines().skip(1).map(numbers).filter(|v| !v.is_empty());
-    let dims = lines.next().unwrap();
-    let (n, m, np, ncon, nmeas) = (
-        dims[0] as usize,
-        dims[1] as usize,
-        dims[2] as usize,
-        dims[3] as usize,
-        dims[4] as usize,
-    );
-    let a = take(&mut lines, n, n);
-    let b = take(&mut lines, n, m);
-    let c = take(&mut lines, np, n);
-    let d = take(&mut lines, np, m);
-    let gamma = lines.next().unwrap()[0];
-    let sys = StateSpace::with_time(a, b, c, d, TimeBase::discrete(1.0).unwrap()).unwrap();
-    (
-        GeneralizedPlant::new(sys, nmeas, ncon).unwrap(),
-        gamma,
-        n,
-        ncon,
-        nmeas,
-    )
+fn example() -> (GeneralizedPlant, f64) {
+    let (p, rest) = plant("SB10DD", TimeBase::discrete(1.0).unwrap());
+    (p, rest[0])
+}
+
+fn published_controller(p: &GeneralizedPlant) -> robctl_lti::StateSpace {
+    slicot_example::published_controller("SB10DD", p)
 }
 
 #[test]
 fn sb10dd_example_fixed_gamma_controller() {
-    let (p, gamma, n, ncon, nmeas) = example();
+    let (p, gamma) = example();
     let sol = hinfsyn(
         &p,
         &HinfOptions {
@@ -89,7 +46,7 @@ fn sb10dd_example_fixed_gamma_controller() {
     println!("ours: ‖F_l(P,K)‖∞ = {norm:.6}, γ = {gamma}");
     assert!(norm <= gamma * (1.0 + 1e-6));
 
-    let k_ref = published_controller(n, ncon, nmeas);
+    let k_ref = published_controller(&p);
     let cl_ref = p.sys().lft(&k_ref).unwrap();
     // The published controller, read back from its 4-decimal print, on the same plant: it must
     // stabilize, and its norm is near γ (entries up to ~78 printed to 1e-4 are relative
@@ -104,19 +61,6 @@ fn sb10dd_example_fixed_gamma_controller() {
     assert!((norm_ref - gamma).abs() <= 0.01 * gamma);
 }
 
-/// SB10DD's printed controller `(AK, BK, CK, DK)` (sample time 1).
-fn published_controller(n: usize, ncon: usize, nmeas: usize) -> StateSpace {
-    let res = std::fs::read_to_string(path("results/SB10DD.res")).unwrap();
-    StateSpace::with_time(
-        result_matrix(&res, "AK is", n, n),
-        result_matrix(&res, "BK is", n, nmeas),
-        result_matrix(&res, "CK is", ncon, n),
-        result_matrix(&res, "DK is", ncon, nmeas),
-        TimeBase::discrete(1.0).unwrap(),
-    )
-    .unwrap()
-}
-
 /// The published controller itself, entry by entry. The direct formulas (the default
 /// [`DiscreteFormula::Direct`]) are SB10DD's, in the plant's state coordinates, so the
 /// matrices are comparable as they stand: each entry must round to the printed one,
@@ -126,7 +70,7 @@ fn published_controller(n: usize, ncon: usize, nmeas: usize) -> StateSpace {
 /// controller meets the same γ but is another controller; its distance is printed.
 #[test]
 fn sb10dd_example_published_controller_reproduced() {
-    let (p, gamma, n, ncon, nmeas) = example();
+    let (p, gamma) = example();
     let sol = hinfsyn(
         &p,
         &HinfOptions {
@@ -142,19 +86,10 @@ fn sb10dd_example_published_controller_reproduced() {
         "the direct formulas were not used: {:?}",
         sol.history
     );
-    let k_ref = published_controller(n, ncon, nmeas);
-    for (name, ours, printed) in [
-        ("AK", sol.k.a(), k_ref.a()),
-        ("BK", sol.k.b(), k_ref.b()),
-        ("CK", sol.k.c(), k_ref.c()),
-        ("DK", sol.k.d(), k_ref.d()),
-    ] {
-        let diff = (ours - printed).amax();
+    let k_ref = published_controller(&p);
+    for (name, diff) in entry_diffs(&sol.k, &k_ref) {
         println!("{name}: max |ours − printed| = {diff:.3e}");
-        assert!(
-            diff <= 0.5e-4 + 1e-9,
-            "{name} differs by {diff:.3e}:\n{ours:.6}"
-        );
+        assert!(diff <= 0.5e-4 + 1e-9, "{name} differs by {diff:.3e}");
     }
     let bilinear = hinfsyn(
         &p,
@@ -177,7 +112,7 @@ fn sb10dd_example_published_controller_reproduced() {
 
 #[test]
 fn sb10dd_example_optimal_gamma_below_the_published_level() {
-    let (p, gamma, ..) = example();
+    let (p, gamma) = example();
     let sol = hinfsyn(
         &p,
         &HinfOptions {

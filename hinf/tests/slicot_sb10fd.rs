@@ -5,40 +5,13 @@
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
-use nalgebra::DMatrix;
 use robctl_hinf::{GeneralizedPlant, HinfOptions, h2syn, hinfsyn};
 use robctl_lti::{Complex64, StateSpace};
 
-fn path(rel: &str) -> std::path::PathBuf {
-    std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/benchmarks/slicot-examples/"
-    ))
-    .join(rel)
-}
+#[path = "common/slicot_example.rs"]
+mod slicot_example;
 
-fn numbers(line: &str) -> Vec<f64> {
-    line.split_whitespace()
-        .filter_map(|t| t.replace('D', "E").parse().ok())
-        .collect()
-}
-
-/// Reads `r` rows of `c` numbers each from `lines` (one matrix row per line).
-fn take(lines: &mut impl Iterator<Item = Vec<f64>>, r: usize, c: usize) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = (0..r).map(|_| lines.next().unwrap()).collect();
-    DMatrix::from_fn(r, c, |i, j| rows[i][j])
-}
-
-/// The matrix printed after the heading containing `title` in the results file.
-fn result_matrix(text: &str, title: &str, r: usize, c: usize) -> DMatrix<f64> {
-    let mut it = text
-        .lines()
-        .skip_while(|l| !l.contains(title))
-        .skip(1)
-        .map(numbers)
-        .filter(|v| !v.is_empty());
-    take(&mut it, r, c)
-}
+use slicot_example::{numbers, path, result_matrix, take};
 
 #[test]
 fn sb10fd_example_controller_matches_published() {
