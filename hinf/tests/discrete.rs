@@ -129,3 +129,44 @@ proptest! {
         }
     }
 }
+
+/// Edge cases: a static discrete plant (no states), and a first-order one with `D11 = 0`,
+/// `D22 = 0`; both formulas, H∞ and H2, give a stabilizing controller meeting the level.
+#[test]
+fn static_and_first_order_discrete_plants() {
+    use nalgebra::dmatrix;
+    let dt = TimeBase::discrete(0.5).unwrap();
+    // z = [w + u; u], y = w: u = k·y gives ‖T_zw‖² = (1 + k)² + k², least at k = −1/2:
+    // γ_opt = ‖T_zw‖₂,opt = 1/√2 (a static problem: the H∞ and H2 norms coincide).
+    let sys = StateSpace::with_time(
+        DMatrix::zeros(0, 0),
+        DMatrix::zeros(0, 2),
+        DMatrix::zeros(3, 0),
+        dmatrix![1.0, 1.0; 0.0, 1.0; 1.0, 0.0],
+        dt,
+    )
+    .unwrap();
+    let p = GeneralizedPlant::new(sys, 1, 1).unwrap();
+    let sol = hinfsyn(&p, &HinfOptions::default()).unwrap();
+    let opt = 0.5f64.sqrt();
+    assert!(sol.k.nx() == 0 && sol.verified_norm <= sol.gamma * (1.0 + 1e-6));
+    assert!((sol.gamma - opt).abs() <= 2e-4 * opt, "γ = {}", sol.gamma);
+    let h2 = robctl_hinf::h2syn(&p).unwrap();
+    assert!((h2.norm - opt).abs() <= 1e-12 && (h2.predicted_norm - opt).abs() <= 1e-12);
+    assert!((h2.k.d()[(0, 0)] + 0.5).abs() <= 1e-12);
+    // x⁺ = 1.2x + w + u, z = [x; u], y = x + 0.1w (unstable open loop).
+    let sys = StateSpace::with_time(
+        dmatrix![1.2],
+        dmatrix![1.0, 1.0],
+        dmatrix![1.0; 0.0; 1.0],
+        dmatrix![0.0, 0.0; 0.0, 1.0; 0.1, 0.0],
+        dt,
+    )
+    .unwrap();
+    let p = GeneralizedPlant::new(sys, 1, 1).unwrap();
+    let sol = hinfsyn(&p, &HinfOptions::default()).unwrap();
+    assert!(used_direct(&sol.history), "{:?}", sol.history);
+    assert!(closed_loop_norm(&p, &sol.k) <= sol.gamma * (1.0 + 1e-6));
+    let h2 = robctl_hinf::h2syn(&p).unwrap();
+    assert!(p.sys().lft(&h2.k).unwrap().is_stable().unwrap());
+}

@@ -207,6 +207,27 @@ mod tests {
     }
 
     #[test]
+    fn static_models_convert_both_ways() {
+        // No states: every method keeps D (the 0×0 solves are empty, not singular).
+        let g = StateSpace::new(
+            DMatrix::zeros(0, 0),
+            DMatrix::zeros(0, 2),
+            DMatrix::zeros(1, 0),
+            dmatrix![1.5, -2.0],
+        )
+        .unwrap();
+        for m in [
+            Discretization::Zoh,
+            Discretization::Tustin { prewarp: None },
+        ] {
+            let gd = g.c2d(0.1, m).unwrap();
+            assert_eq!((gd.nx(), gd.d()), (0, g.d()));
+            let back = gd.d2c(m).unwrap();
+            assert!(back.time().dt().is_none() && back.d() == g.d());
+        }
+    }
+
+    #[test]
     fn tustin_maps_s_to_z_exactly() {
         let g = example();
         let dt = 0.05;

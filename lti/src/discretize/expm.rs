@@ -43,6 +43,10 @@ fn pade_coeffs(m: usize) -> Vec<f64> {
 /// ratio below `n·ε`) is an [`Error::Singular`] naming `what`.
 pub(crate) fn lu_solve(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) -> Result<DMatrix<f64>> {
     let n = a.nrows();
+    if n == 0 {
+        // No states: the solution of a 0×0 system is empty (not singular).
+        return Ok(DMatrix::zeros(0, b.ncols()));
+    }
     let lu = a.clone().lu();
     let u = lu.u();
     let minpiv = (0..n)
