@@ -147,7 +147,7 @@ fn heat_200() {
 }
 
 #[test]
-#[ignore = "slow: n = 270 in a debug build; k = 20 hangs in lti::hinfnorm (faer real Schur of the 580×580 Hamiltonian, AED swap loop)"]
+#[ignore = "slow: n = 270 in a debug build (3.6 s in release: cargo test --release -p robctl-reduce --test slicot_mor -- --ignored)"]
 fn iss_270() {
     check("iss", &[10, 20, 40], 1e-8);
 }
