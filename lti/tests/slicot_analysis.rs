@@ -1,4 +1,4 @@
-//! The published SLICOT examples of the analysis routines (AB08ND, AB13DD, TB01PD): data read
+//! The published SLICOT examples of the analysis routines (AB08ND, AB13CD, AB13DD, TB01PD): data read
 //! from `shared/benchmarks/slicot-examples/data/*.dat` as `READ_ORDER.md` describes, results
 //! compared with `results/*.res` to their printed precision.
 #![allow(clippy::unwrap_used)] // Test code.
@@ -175,6 +175,87 @@ fn ab13dd_example() {
     );
     assert!(
         (hn.peak_freq - fpeak).abs() <= ulp(fpeak),
+        "{} vs {fpeak}",
+        hn.peak_freq
+    );
+}
+
+/// AB13CD: the H∞ norm of three decoupled modes `[0 1; −aₖ −cₖ]` (damping ratios 1.4e-4,
+/// 1e-5, 7e-7); the last one's peak, 5e5 at ω ≈ √2, is a resonance a grid would miss.
+///
+/// AB13CD prints 0.5000000006D+06, but the example asks it only for TOL = 1e-9 relative. The
+/// true norm, the maximum of `|G(jω)|` evaluated here in a cancellation-free partial-fraction
+/// form (`aₖ − ω²` by one fused multiply-add, so each term has relative error ~ε, not
+/// ε·κ(jωI − A) ~ 1e-10), is 500000.0000794 (mpmath at 40 digits agrees: 500000.00007938888719
+/// at ω = 1.41421356237781), 1.04e-9 below AB13CD's. So ours must meet that to 1e-11, and
+/// AB13CD's figure to its TOL plus half a unit of its print.
+#[test]
+fn ab13cd_example() {
+    let mut r = ListReader::slicot("AB13CD");
+    let h = r.item(3);
+    let (n, m, p): (usize, usize, usize) = (
+        h[0].parse().unwrap(),
+        h[1].parse().unwrap(),
+        h[2].parse().unwrap(),
+    );
+    let a = r.matrix_rows(n, n);
+    let b = r.matrix_rows(n, m);
+    let c = r.matrix_rows(p, n);
+    let d = r.matrix_rows(p, m);
+    let tol: f64 = r.reals(1)[0];
+    let g = StateSpace::new(a.clone(), b.clone(), c.clone(), d.clone()).unwrap();
+    let res = slicot_result("AB13CD");
+    let norm = block_after(&res, "H_infty norm of the system")[0][0];
+    let fpeak = block_after(&res, "peak frequency")[0][0];
+    let hn = hinfnorm_with(&g, 1e-12).unwrap();
+
+    // |G(jω)| from the 2×2 diagonal blocks (the data's structure, checked).
+    assert!((0..n).all(|i| (0..n).all(|j| i / 2 == j / 2 || a[(i, j)] == 0.0)));
+    let mag = |w: f64| {
+        let s = Complex64::new(0.0, w);
+        let mut sum = Complex64::new(d[(0, 0)], 0.0);
+        for k in (0..n).step_by(2) {
+            assert!(a[(k, k)] == 0.0 && a[(k, k + 1)] == 1.0);
+            let (ak, ck) = (-a[(k + 1, k)], -a[(k + 1, k + 1)]);
+            // C_k (sI − A_k)⁻¹ B_k = [c1 c2] [s + c, 1; −a, s] [b1; b2] / (a − ω² + j·c·ω).
+            let den = Complex64::new(w.mul_add(-w, ak), ck * w);
+            let (b1, b2, c1, c2) = (b[(k, 0)], b[(k + 1, 0)], c[(0, k)], c[(0, k + 1)]);
+            let num = c1 * ((s + ck) * b1 + b2) + c2 * (-ak * b1 + s * b2);
+            sum += num / den;
+        }
+        sum.norm()
+    };
+    // Golden-section search around the reported peak, then the best of it and our peak.
+    let (mut lo, mut hi) = (hn.peak_freq * (1.0 - 1e-5), hn.peak_freq * (1.0 + 1e-5));
+    let gr = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..200 {
+        let (x1, x2) = (hi - gr * (hi - lo), lo + gr * (hi - lo));
+        if mag(x1) > mag(x2) {
+            hi = x2;
+        } else {
+            lo = x1;
+        }
+    }
+    let truth = mag(0.5 * (lo + hi)).max(mag(hn.peak_freq));
+    println!(
+        "ours {:.10} at ω = {:.12}; partial fractions {truth:.10}; AB13CD {norm:.10} at {fpeak}",
+        hn.value, hn.peak_freq
+    );
+    assert!(
+        (hn.value - truth).abs() <= 1e-11 * truth,
+        "{} vs {truth}",
+        hn.value
+    );
+    // AB13CD's figure: accurate to its TOL, then printed to 10 digits (half a unit: 5e-5).
+    let ulp = 0.5e-10 * 10f64.powf(norm.log10().floor() + 1.0);
+    assert!(
+        (hn.value - norm).abs() <= tol * norm + ulp,
+        "{} vs AB13CD {norm}",
+        hn.value
+    );
+    // The peak frequency, printed to 10 digits: within half a unit.
+    assert!(
+        (hn.peak_freq - fpeak).abs() <= 0.5e-9,
         "{} vs {fpeak}",
         hn.peak_freq
     );
