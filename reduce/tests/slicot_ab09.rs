@@ -3,7 +3,8 @@
 //! from `shared/benchmarks/slicot-examples`, compared to the printed results (4 decimals) —
 //! the order, the HSVs, `Dr`, the reduced model's frequency response, and the printed
 //! matrices themselves after the one state transformation that maps ours onto them (state
-//! coordinates are not unique, so the matrices can only be compared up to it).
+//! coordinates are not unique, so the matrices can only be compared up to it); and TB01KD
+//! (the additive spectral decomposition behind `stabsep`).
 
 #![allow(clippy::unwrap_used)] // Test helpers: a malformed reference file should fail loudly.
 
@@ -333,4 +334,63 @@ fn ab09nd_spa_unstable_with_alpha() {
     let dev = fr_dev(&red.sys, &printed_sys("AB09ND", g.ny(), g.nu()));
     eprintln!("AB09ND: response deviation from printed Gr {dev:.2e}");
     assert!(dev <= FR_TOL, "{dev:.3e}");
+}
+
+/// `g` with every entry moved by a uniform pseudo-random amount in `±half` (the rounding of a
+/// print), `seed` choosing the pattern.
+fn jittered(g: &StateSpace, half: f64, seed: u64) -> StateSpace {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut j = |m: &DMatrix<f64>| m.map(|v| v + half * next());
+    StateSpace::new(j(g.a()), j(g.b()), j(g.c()), j(g.d())).unwrap()
+}
+
+/// TB01KD: the additive spectral decomposition at `ALPHA = −1` (continuous, `STDOM = U`: the
+/// two eigenvalues right of −1 form the first part). Ours is `stabsep(g, −1)`; each part is
+/// compared by frequency response with the part of TB01KD's printed block-diagonal system.
+/// The print has 4 decimals, so the tolerance is what rounding of that print can do: 3× the
+/// largest deviation among 20 copies of the printed parts with every entry moved by up to
+/// half a unit (5e-5).
+#[test]
+fn tb01kd_spectral_separation() {
+    let (g, head) = model("TB01KD", 4, false);
+    assert_eq!(
+        (head[0].as_str(), head[1].as_str(), head[2].as_str()),
+        ("-1.0", "C", "U")
+    );
+    let alpha: f64 = head[0].parse().unwrap();
+    let dec = robctl_reduce::stabsep(&g, alpha).unwrap();
+    let a = printed("TB01KD", "inv(U)*A*U").unwrap();
+    let b = printed("TB01KD", "inv(U)*B").unwrap();
+    let c = printed("TB01KD", "C*U").unwrap();
+    let ndim = 2; // "The number of eigenvalues in the domain of interest = 2"
+    let n = a.nrows();
+    let part = |r: std::ops::Range<usize>| {
+        let k = r.len();
+        StateSpace::new(
+            a.view((r.start, r.start), (k, k)).into_owned(),
+            b.rows(r.start, k).into_owned(),
+            c.columns(r.start, k).into_owned(),
+            DMatrix::zeros(c.nrows(), b.ncols()),
+        )
+        .unwrap()
+    };
+    let (pub_u, pub_s) = (part(0..ndim), part(ndim..n));
+    assert_eq!((dec.unstable.nx(), dec.stable.nx()), (ndim, n - ndim));
+    for (what, ours, theirs) in [
+        ("inside", &dec.unstable, &pub_u),
+        ("outside", &dec.stable, &pub_s),
+    ] {
+        let dev = fr_dev(ours, theirs);
+        let print = (1..=20)
+            .map(|k| fr_dev(&jittered(theirs, 0.5e-4, k), theirs))
+            .fold(0.0, f64::max);
+        println!("TB01KD {what}: response deviation {dev:.2e}, print rounding up to {print:.2e}");
+        assert!(dev <= 3.0 * print, "{what}: {dev:.2e} > 3 × {print:.2e}");
+    }
 }
