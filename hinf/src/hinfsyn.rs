@@ -596,12 +596,17 @@ fn regularized_plant(p: &GeneralizedPlant, eps: f64, state: bool) -> Result<Gene
         b[(i, nw + ny + i)] = eps;
         c[(nz + nu + i, i)] = eps;
     }
-    GeneralizedPlant::new(StateSpace::new(p.a(), b, c, d)?, ny, nu)
+    GeneralizedPlant::new(
+        StateSpace::with_time(p.a(), b, c, d, p.sys().time())?,
+        ny,
+        nu,
+    )
 }
 
 /// `hinfsyn` on the ε-regularized plant, verified on the original one (see
-/// [`HinfOptions::regularize`]; for a discrete `orig`, `p` is its bilinear image and the
-/// controller is mapped back and verified on `orig`).
+/// [`HinfOptions::regularize`]). For a discrete `orig` (`p` its bilinear image) the discrete
+/// plant itself is regularized, so its controller comes from the discrete formulas
+/// ([`HinfOptions::discrete_formula`]) and is verified on `orig`.
 fn regularized(
     p: &GeneralizedPlant,
     opts: &HinfOptions,
@@ -614,6 +619,7 @@ fn regularized(
             why: format!("ε must be finite and positive, got {eps}"),
         });
     }
+    let p = orig.unwrap_or(p);
     // ε on D12/D21 first; the state terms only when A3/A4 still fail (the smaller change).
     let mut aug = regularized_plant(p, eps, false)?;
     let mut state = false;
@@ -631,8 +637,8 @@ fn regularized(
             ..opts.clone()
         },
     )?;
-    let k = back_to(orig, sol.k.clone())?;
-    let (cl, v) = verify(orig.unwrap_or(p), &k, sol.gamma, opts.verify_rtol)?;
+    let k = sol.k.clone();
+    let (cl, v) = verify(p, &k, sol.gamma, opts.verify_rtol)?;
     let what = if state {
         "ε·u, ε·v, ε·x, ε·ξ"
     } else {

@@ -170,3 +170,52 @@ fn static_and_first_order_discrete_plants() {
     let h2 = robctl_hinf::h2syn(&p).unwrap();
     assert!(p.sys().lft(&h2.k).unwrap().is_stable().unwrap());
 }
+
+/// A singular discrete plant: `u` reaches only `x₂` and `z = x₁`, so `u → z` vanishes and
+/// the standing assumptions fail (on the bilinear image, where they are checked: `D12`
+/// becomes `D12 − C1(I + A)⁻¹B2 = 0`). The default call names the failed assumption; with
+/// regularization the discrete plant itself is augmented (`ε·u` in `z`, `ε·v` in `y`), its
+/// controller comes from the direct formulas and is verified on the original plant, whose
+/// optimum is `‖w → x₁‖∞ = 1/(1 − 0.5) = 2` (u cannot help; it only has to stabilize `x₂`).
+#[test]
+fn singular_discrete_plant_regularized() {
+    use nalgebra::dmatrix;
+    // x₁⁺ = 0.5x₁ + w, x₂⁺ = 1.2x₂ + u, z = x₁, y = x₂ + w.
+    let sys = StateSpace::with_time(
+        dmatrix![0.5, 0.0; 0.0, 1.2],
+        dmatrix![1.0, 0.0; 0.0, 1.0],
+        dmatrix![1.0, 0.0; 0.0, 1.0],
+        dmatrix![0.0, 0.0; 1.0, 0.0],
+        TimeBase::discrete(0.1).unwrap(),
+    )
+    .unwrap();
+    let p = GeneralizedPlant::new(sys, 1, 1).unwrap();
+    match hinfsyn(&p, &HinfOptions::default()) {
+        Err(Error::Assumption { id, why }) => {
+            assert!(matches!(id, "A2" | "A3"), "{id}: {why}");
+            assert!(why.contains("bilinear image"), "{why}");
+        }
+        other => panic!("expected an assumption error, got {other:?}"),
+    }
+    let sol = hinfsyn(
+        &p,
+        &HinfOptions {
+            regularize: Some(1e-3),
+            ..HinfOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(sol.k.time().is_discrete());
+    assert!(used_direct(&sol.history), "{:?}", sol.history);
+    let norm = closed_loop_norm(&p, &sol.k);
+    // verify() computes the norm to 1e-7 relative (0.1 of its tolerance), ours to 1e-10.
+    assert!(
+        (norm - sol.verified_norm).abs() <= 2e-7 * norm,
+        "{norm} vs {}",
+        sol.verified_norm
+    );
+    assert!(
+        (2.0 * (1.0 - 1e-6)..=2.0 * 1.01).contains(&norm),
+        "‖F_l‖∞ = {norm}"
+    );
+}
