@@ -28,6 +28,7 @@
 //! controllers the one with the smallest `‖F_l‖∞` is returned.
 
 pub(crate) mod controller;
+mod descriptor;
 mod discrete;
 pub(crate) mod normalize;
 mod riccati;
@@ -80,6 +81,41 @@ pub struct HinfOptions {
     /// The controller formula for discrete-time plants (default
     /// [`DiscreteFormula::Direct`]); ignored for continuous-time plants.
     pub discrete_formula: DiscreteFormula,
+    /// How the central controller is formed from `X∞`, `Y∞` (default
+    /// [`ControllerFormula::Central`]); for a discrete plant it applies to the bilinear
+    /// route only.
+    pub formula: ControllerFormula,
+}
+
+/// How [`hinfsyn`] forms the central controller from `X∞` and `Y∞`. Both give the same
+/// controller in exact arithmetic when `I − γ⁻²Y∞X∞` is nonsingular.
+///
+/// # Example
+/// ```
+/// use nalgebra::dmatrix;
+/// use robctl_hinf::{ControllerFormula, GeneralizedPlant, HinfOptions, hinfsyn};
+/// use robctl_lti::{Complex64, StateSpace};
+/// let sys = StateSpace::new(dmatrix![1.0], dmatrix![0.5, 1.0], dmatrix![1.0; 0.0; 1.0],
+///                           dmatrix![0.0, 0.0; 0.0, 1.0; 1.0, 0.0])?;
+/// let p = GeneralizedPlant::new(sys, 1, 1)?;
+/// let k = |f| hinfsyn(&p, &HinfOptions { gamma: Some(2.0), formula: f, ..HinfOptions::default() });
+/// let (kc, kd) = (k(ControllerFormula::Central)?, k(ControllerFormula::Descriptor)?);
+/// let s = Complex64::new(0.0, 1.0);
+/// assert!((kc.k.evalfr(s)? - kd.k.evalfr(s)?).norm() < 1e-12);
+/// # Ok::<(), robctl_hinf::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ControllerFormula {
+    /// Glover–Doyle (1988) with `Z = (I − γ⁻²Y∞X∞)⁻¹` formed explicitly (as SLICOT
+    /// `SB10AD`/`SB10FD`); the order is that of the plant.
+    #[default]
+    Central,
+    /// The same controller multiplied through by `Z⁻¹` (descriptor form, Safonov–Limebeer–
+    /// Chiang 1989): no inverse of `I − γ⁻²Y∞X∞` is formed; it is factored, and where it is
+    /// singular to 1e-10 of its scale `1 + γ⁻²‖Y∞‖‖X∞‖` (γ at the optimum of a
+    /// coupling-limited problem) the algebraic directions are eliminated and the controller
+    /// has lower order.
+    Descriptor,
 }
 
 /// Which central controller [`hinfsyn`] returns for a discrete-time plant. Both are verified
@@ -131,6 +167,7 @@ impl Default for HinfOptions {
             regularize: None,
             assumptions: AssumptionOptions::default(),
             discrete_formula: DiscreteFormula::Direct,
+            formula: ControllerFormula::Central,
         }
     }
 }
@@ -477,9 +514,14 @@ fn synthesize(
         let (k, x_inf, y_inf) = match direct {
             Some(d) => (Ok(d.k), d.x, d.z),
             None => (
-                controller::central(&n, &ric, gamma)
-                    .and_then(|k0| controller::to_original(&n, &k0))
-                    .and_then(|k| back_to(orig, k)),
+                match opts.formula {
+                    ControllerFormula::Central => controller::central(&n, &ric, gamma),
+                    ControllerFormula::Descriptor => {
+                        descriptor::central_descriptor(&n, &ric, gamma)
+                    }
+                }
+                .and_then(|k0| controller::to_original(&n, &k0))
+                .and_then(|k| back_to(orig, k)),
                 ric.x.clone(),
                 ric.y.clone(),
             ),

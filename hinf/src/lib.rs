@@ -26,6 +26,8 @@ pub use augw::{augw, mixsyn};
 pub use dlqr::{DiscreteKalman, dlqe, dlqr};
 pub use error::{Error, Result};
 pub use h2syn::{H2Solution, h2syn};
-pub use hinfsyn::{DiscreteFormula, GammaTrial, HinfOptions, HinfSolution, hinfsyn};
+pub use hinfsyn::{
+    ControllerFormula, DiscreteFormula, GammaTrial, HinfOptions, HinfSolution, hinfsyn,
+};
 pub use lqr::{QuadraticGain, lqe, lqr};
 pub use plant::GeneralizedPlant;
