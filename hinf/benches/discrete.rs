@@ -10,43 +10,17 @@
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)] // bench harness
 
+mod common;
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
-use robctl_hinf::{DiscreteFormula, GeneralizedPlant, HinfOptions, dlqr, h2syn, hinfsyn};
-use robctl_lti::{StateSpace, TimeBase};
-
-/// The random discrete plant of order `n` (seed `n`).
-fn plant(n: usize) -> GeneralizedPlant {
-    let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-    let mut g = |r: usize, c: usize| {
-        DMatrix::from_fn(r, c, |_, _| {
-            let v: f64 = StandardNormal.sample(&mut rng);
-            v
-        })
-    };
-    let a0 = g(n, n);
-    let rho = robctl_lti::linalg::eigvals(&a0)
-        .unwrap()
-        .iter()
-        .map(|z| z.norm())
-        .fold(0.0, f64::max);
-    let a = a0 * (0.9 / rho);
-    let (b, c) = (g(n, 3), g(3, n));
-    let mut d = DMatrix::zeros(3, 3);
-    d[(1, 2)] = 1.0;
-    d[(2, 1)] = 1.0;
-    let sys = StateSpace::with_time(a, b, c, d, TimeBase::discrete(0.01).unwrap()).unwrap();
-    GeneralizedPlant::new(sys, 1, 1).unwrap()
-}
+use robctl_hinf::{DiscreteFormula, HinfOptions, dlqr, h2syn, hinfsyn};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("discrete");
     group.sample_size(10);
     for n in [10, 30, 60] {
-        let p = plant(n);
+        let p = common::plant(n, true);
         for (name, f) in [
             ("hinfsyn direct", DiscreteFormula::Direct),
             ("hinfsyn bilinear", DiscreteFormula::Bilinear),

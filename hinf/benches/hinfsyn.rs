@@ -11,36 +11,10 @@
 #![allow(missing_docs)]
 #![allow(clippy::unwrap_used)] // bench harness
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use nalgebra::DMatrix;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
-use robctl_hinf::{GeneralizedPlant, HinfOptions, hinfsyn};
-use robctl_lti::StateSpace;
+mod common;
 
-/// The random plant of order `n` (seed `n`).
-fn plant(n: usize) -> GeneralizedPlant {
-    let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
-    let mut g = |r: usize, c: usize| {
-        DMatrix::from_fn(r, c, |_, _| {
-            let v: f64 = StandardNormal.sample(&mut rng);
-            v
-        })
-    };
-    let a0 = g(n, n);
-    let rho = robctl_lti::linalg::eigvals(&a0)
-        .unwrap()
-        .iter()
-        .map(|z| z.norm())
-        .fold(0.0, f64::max);
-    let a = a0 / rho - DMatrix::identity(n, n) * 1.5;
-    let (b, c) = (g(n, 3), g(3, n));
-    let mut d = DMatrix::zeros(3, 3);
-    d[(1, 2)] = 1.0;
-    d[(2, 1)] = 1.0;
-    GeneralizedPlant::new(StateSpace::new(a, b, c, d).unwrap(), 1, 1).unwrap()
-}
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use robctl_hinf::{HinfOptions, hinfsyn};
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("hinfsyn");
@@ -50,7 +24,7 @@ fn bench(c: &mut Criterion) {
         .map(|s| s.split(',').filter_map(|t| t.parse().ok()).collect())
         .unwrap_or_else(|| vec![10, 30, 60, 100, 200]);
     for n in sizes {
-        let p = plant(n);
+        let p = common::plant(n, false);
         let opts = HinfOptions::default();
         let sol = hinfsyn(&p, &opts).unwrap();
         eprintln!(

@@ -16,7 +16,7 @@
 //! `L = (APCᵀ + GNn)(CPCᵀ + Rn)⁻¹` and the a-posteriori covariance `Z = P − MCP`.
 
 use crate::error::{Error, Result};
-use crate::lqr::{QuadraticGain, check_pd};
+use crate::lqr::{QuadraticGain, check_noise, check_pd, state_feedback};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use robctl_lti::{CareOptions, dare};
@@ -46,23 +46,7 @@ pub fn dlqr(
     r: &DMatrix<f64>,
     n: Option<&DMatrix<f64>>,
 ) -> Result<QuadraticGain> {
-    check_pd(r, "R (dlqr)")?;
-    let sol = dare(
-        a,
-        b,
-        q,
-        r,
-        &CareOptions {
-            s: n.cloned(),
-            ..CareOptions::default()
-        },
-    )?;
-    Ok(QuadraticGain {
-        gain: sol.k,
-        x: sol.x,
-        closed_loop_poles: sol.closed_loop_poles,
-        residual: sol.residual,
-    })
+    state_feedback(dare, a, b, q, r, n, "R (dlqr)")
 }
 
 /// The discrete Kalman filter of [`dlqe`], with its evidence.
@@ -112,19 +96,7 @@ pub fn dlqe(
     nn: Option<&DMatrix<f64>>,
 ) -> Result<DiscreteKalman> {
     check_pd(rn, "Rn (dlqe)")?;
-    if g.nrows() != a.nrows() || g.ncols() != qn.nrows() || !qn.is_square() {
-        return Err(Error::Dimension {
-            what: "G and Qn (dlqe)".into(),
-            expected: format!("G {}×k and Qn k×k", a.nrows()),
-            found: format!(
-                "G {}×{}, Qn {}×{}",
-                g.nrows(),
-                g.ncols(),
-                qn.nrows(),
-                qn.ncols()
-            ),
-        });
-    }
+    check_noise(a, g, qn, "dlqe")?;
     let sol = dare(
         &a.transpose(),
         &c.transpose(),

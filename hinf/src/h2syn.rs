@@ -116,6 +116,24 @@ pub fn h2syn(p: &GeneralizedPlant) -> Result<H2Solution> {
     let ak = &n.a + &n.b2 * &f2 + &l2 * &n.c2;
     let k0 = StateSpace::new(ak, -&l2, f2.clone(), DMatrix::zeros(nu, ny))?;
     let k = controller::to_original(&n, &k0)?;
+    let terms = [
+        (n.b1.transpose() * &x.x * &n.b1).trace(),
+        (&f2 * &y.x * f2.transpose()).trace(),
+    ];
+    verified(p, k, &terms, x.x, y.x)
+}
+
+/// The closed loop of `k` on `p`, checked: stable, and its H2 norm (`robctl_lti::h2norm`)
+/// equal to the predicted optimum `√(Σ terms)`. The comparison is made in the squares, to
+/// 2e-6 relative (the 1e-6 of the norms) plus 1e-10 of the terms' magnitude `Σ|termᵢ|`: the
+/// discrete optimum is a sum with cancellation, and can be 0 (when `y` measures `w` exactly).
+fn verified(
+    p: &GeneralizedPlant,
+    k: StateSpace,
+    terms: &[f64],
+    x2: DMatrix<f64>,
+    y2: DMatrix<f64>,
+) -> Result<H2Solution> {
     let cl = p.sys().lft(&k)?;
     if !cl.is_stable()? {
         return Err(Error::Verification {
@@ -123,9 +141,10 @@ pub fn h2syn(p: &GeneralizedPlant) -> Result<H2Solution> {
         });
     }
     let norm = h2norm(&cl)?;
-    let pred2 = (n.b1.transpose() * &x.x * &n.b1).trace() + (&f2 * &y.x * f2.transpose()).trace();
+    let pred2: f64 = terms.iter().sum();
+    let mag2: f64 = terms.iter().map(|t| t.abs()).sum();
     let predicted = pred2.max(0.0).sqrt();
-    if (norm - predicted).abs() > 1e-6 * predicted.max(f64::MIN_POSITIVE) {
+    if (norm * norm - pred2).abs() > 2e-6 * pred2.abs() + 1e-10 * mag2 {
         return Err(Error::Verification {
             why: format!(
                 "‖F_l(P,K)‖₂ = {norm:.10e} differs from the predicted optimum {predicted:.10e}"
@@ -137,7 +156,7 @@ pub fn h2syn(p: &GeneralizedPlant) -> Result<H2Solution> {
         closed_loop: cl,
         norm,
         predicted_norm: predicted,
-        x2: x.x,
-        y2: y.x,
+        x2,
+        y2,
     })
 }

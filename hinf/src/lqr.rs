@@ -67,8 +67,30 @@ pub fn lqr(
     r: &DMatrix<f64>,
     n: Option<&DMatrix<f64>>,
 ) -> Result<QuadraticGain> {
-    check_pd(r, "R (lqr)")?;
-    let sol = care(
+    state_feedback(care, a, b, q, r, n, "R (lqr)")
+}
+
+/// The Riccati solver both [`lqr`] and [`crate::dlqr`] call (`care` or `dare`).
+pub(crate) type Riccati = fn(
+    &DMatrix<f64>,
+    &DMatrix<f64>,
+    &DMatrix<f64>,
+    &DMatrix<f64>,
+    &CareOptions,
+) -> robctl_lti::Result<robctl_lti::CareSolution>;
+
+/// `R` checked positive definite, then the regulator gain of `riccati` with cross term `n`.
+pub(crate) fn state_feedback(
+    riccati: Riccati,
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    n: Option<&DMatrix<f64>>,
+    what: &str,
+) -> Result<QuadraticGain> {
+    check_pd(r, what)?;
+    let sol = riccati(
         a,
         b,
         q,
@@ -84,6 +106,29 @@ pub fn lqr(
         closed_loop_poles: sol.closed_loop_poles,
         residual: sol.residual,
     })
+}
+
+/// `G` (n×k) and `Qn` (k×k) fit `A` (n×n): the noise model of [`lqe`] and [`crate::dlqe`].
+pub(crate) fn check_noise(
+    a: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    qn: &DMatrix<f64>,
+    what: &str,
+) -> Result<()> {
+    if g.nrows() != a.nrows() || g.ncols() != qn.nrows() || !qn.is_square() {
+        return Err(Error::Dimension {
+            what: format!("G and Qn ({what})"),
+            expected: format!("G {}×k and Qn k×k", a.nrows()),
+            found: format!(
+                "G {}×{}, Qn {}×{}",
+                g.nrows(),
+                g.ncols(),
+                qn.nrows(),
+                qn.ncols()
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Kalman estimator gain `L` for `ẋ = Ax + Bu + Gw`, `y = Cx + v` with noise intensities
@@ -112,19 +157,7 @@ pub fn lqe(
     nn: Option<&DMatrix<f64>>,
 ) -> Result<QuadraticGain> {
     check_pd(rn, "Rn (lqe)")?;
-    if g.nrows() != a.nrows() || g.ncols() != qn.nrows() || !qn.is_square() {
-        return Err(Error::Dimension {
-            what: "G and Qn (lqe)".into(),
-            expected: format!("G {}×k and Qn k×k", a.nrows()),
-            found: format!(
-                "G {}×{}, Qn {}×{}",
-                g.nrows(),
-                g.ncols(),
-                qn.nrows(),
-                qn.ncols()
-            ),
-        });
-    }
+    check_noise(a, g, qn, "lqe")?;
     let s = nn.map(|nn| g * nn);
     let sol = care(
         &a.transpose(),

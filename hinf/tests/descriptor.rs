@@ -5,31 +5,16 @@
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
-use nalgebra::{DMatrix, dmatrix};
+#[path = "common/random.rs"]
+mod random;
+
+use nalgebra::dmatrix;
 use proptest::prelude::*;
 use robctl_hinf::{ControllerFormula, Error, GeneralizedPlant, HinfOptions, hinfsyn};
 use robctl_lti::{Complex64, StateSpace, hinfnorm};
 
-fn config(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
-        ..ProptestConfig::default()
-    }
-}
-
-/// As `tests/synthesis.rs`: `D12 = [R; I]`, `D21 = [R I]`, random `D11`, `D22`.
 fn random_plant(n: usize, nw: usize, nz: usize, v: &[f64]) -> GeneralizedPlant {
-    let (m, p) = (nw + 1, nz + 1);
-    let mut it = v.iter().copied().cycle();
-    let mut next = || it.next().unwrap_or(0.0);
-    let a = DMatrix::from_fn(n, n, |_, _| next());
-    let b = DMatrix::from_fn(n, m, |_, _| next());
-    let c = DMatrix::from_fn(p, n, |_, _| next());
-    let mut d = DMatrix::from_fn(p, m, |_, _| 0.3 * next());
-    d[(nz, nw)] = 0.2 * next();
-    d[(nz - 1, nw)] = 1.0;
-    d[(nz, nw - 1)] = 1.0;
+    let (a, b, c, d) = random::plant_matrices(n, nw, nz, v, 1.0);
     GeneralizedPlant::new(StateSpace::new(a, b, c, d).unwrap(), 1, 1).unwrap()
 }
 
@@ -43,7 +28,7 @@ fn with(formula: ControllerFormula, gamma: Option<f64>, rtol: f64) -> HinfOption
 }
 
 proptest! {
-    #![proptest_config(config(24, 0xde5c_0001))]
+    #![proptest_config(random::config(24, 0xde5c_0001))]
     #[test]
     fn descriptor_and_central_agree_away_from_the_optimum(
         n in 1usize..6, nw in 1usize..3, nz in 1usize..3,

@@ -6,32 +6,18 @@
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
+#[path = "common/random.rs"]
+mod random;
+
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use robctl_hinf::{DiscreteFormula, Error, GeneralizedPlant, HinfOptions, hinfsyn};
 use robctl_lti::{StateSpace, TimeBase, hinfnorm};
 
-fn config(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
-        ..ProptestConfig::default()
-    }
-}
-
-/// A random discrete plant (sample time 0.1) with `D12 = [R; I]`, `D21 = [R I]` (full rank)
-/// and random `D11`, `D22`; `A` is not required to be stable.
+/// A random discrete plant (sample time 0.1) of `common/random.rs`'s family, `A` scaled by
+/// 0.8 (not required to be stable).
 fn random_plant(n: usize, nw: usize, nz: usize, v: &[f64]) -> GeneralizedPlant {
-    let (m, p) = (nw + 1, nz + 1);
-    let mut it = v.iter().copied().cycle();
-    let mut next = || it.next().unwrap_or(0.0);
-    let a = DMatrix::from_fn(n, n, |_, _| 0.8 * next());
-    let b = DMatrix::from_fn(n, m, |_, _| next());
-    let c = DMatrix::from_fn(p, n, |_, _| next());
-    let mut d = DMatrix::from_fn(p, m, |_, _| 0.3 * next());
-    d[(nz, nw)] = 0.2 * next();
-    d[(nz - 1, nw)] = 1.0;
-    d[(nz, nw - 1)] = 1.0;
+    let (a, b, c, d) = random::plant_matrices(n, nw, nz, v, 0.8);
     let sys = StateSpace::with_time(a, b, c, d, TimeBase::discrete(0.1).unwrap()).unwrap();
     GeneralizedPlant::new(sys, 1, 1).unwrap()
 }
@@ -50,7 +36,7 @@ fn used_direct(h: &[robctl_hinf::GammaTrial]) -> bool {
 }
 
 proptest! {
-    #![proptest_config(config(24, 0xd15c_0e7e))]
+    #![proptest_config(random::config(24, 0xd15c_0e7e))]
     #[test]
     fn direct_discrete_controller_is_stabilizing_and_below_gamma(
         n in 1usize..6, nw in 1usize..3, nz in 1usize..3,
@@ -97,7 +83,7 @@ fn perturbed(k: &StateSpace, eps: f64, seed: u64) -> StateSpace {
 }
 
 proptest! {
-    #![proptest_config(config(24, 0xd15c_0e72))]
+    #![proptest_config(random::config(24, 0xd15c_0e72))]
     /// Discrete h2syn: the closed-loop H2 norm (lti's h2norm, recomputed here) equals the
     /// predicted optimum, and no perturbation of the controller lowers it (a first-order
     /// decrease of size ~1e-5 would show; the second-order increase is ~1e-10).

@@ -3,6 +3,9 @@
 
 #![allow(clippy::unwrap_used)] // tests: a panic is the failure report
 
+#[path = "common/random.rs"]
+mod random;
+
 use nalgebra::{DMatrix, dmatrix};
 use proptest::prelude::*;
 use robctl_hinf::{Error, GeneralizedPlant, HinfOptions, hinfsyn};
@@ -251,32 +254,14 @@ fn bad_options_are_argument_errors() {
     }
 }
 
-/// Deterministic proptest configuration (fixed seed, the project's rule).
-fn config(cases: u32, seed: u64) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
-        ..ProptestConfig::default()
-    }
-}
-
 /// A random plant with `D12 = [R; I]`, `D21 = [R I]` (full rank), random `D11`, `D22`.
 fn random_plant(n: usize, nw: usize, nz: usize, v: &[f64]) -> StateSpace {
-    let (m, p) = (nw + 1, nz + 1);
-    let mut it = v.iter().copied().cycle();
-    let mut next = || it.next().unwrap_or(0.0);
-    let a = DMatrix::from_fn(n, n, |_, _| next());
-    let b = DMatrix::from_fn(n, m, |_, _| next());
-    let c = DMatrix::from_fn(p, n, |_, _| next());
-    let mut d = DMatrix::from_fn(p, m, |_, _| 0.3 * next());
-    d[(nz, nw)] = 0.2 * next();
-    d[(nz - 1, nw)] = 1.0;
-    d[(nz, nw - 1)] = 1.0;
+    let (a, b, c, d) = random::plant_matrices(n, nw, nz, v, 1.0);
     StateSpace::new(a, b, c, d).unwrap()
 }
 
 proptest! {
-    #![proptest_config(config(24, 0x4f1_5eed))]
+    #![proptest_config(random::config(24, 0x4f1_5eed))]
     #[test]
     fn achieved_norm_is_below_gamma_and_stable(
         n in 1usize..6, nw in 1usize..3, nz in 1usize..3,
@@ -316,7 +301,7 @@ fn variant(sys: &StateSpace, nw: usize, nz: usize, su: f64, sy: f64, zero_d22: b
 }
 
 proptest! {
-    #![proptest_config(config(12, 0x4f1_5eee))]
+    #![proptest_config(random::config(12, 0x4f1_5eee))]
     /// γ_opt is a property of the problem: invariant under scalings of `u` and `y` (which
     /// the normalization undoes) and unchanged by `D22` (loop shifting, ZDG §17.2).
     #[test]

@@ -23,7 +23,7 @@ use super::H2Solution;
 use crate::error::{Error, Result};
 use crate::plant::GeneralizedPlant;
 use nalgebra::DMatrix;
-use robctl_lti::{CareOptions, StateSpace, dare, h2norm};
+use robctl_lti::{CareOptions, StateSpace, dare};
 
 /// `B M⁻¹` for the symmetric positive definite `m`.
 fn right_solve(b: &DMatrix<f64>, m: &DMatrix<f64>, what: &str) -> Result<DMatrix<f64>> {
@@ -88,16 +88,7 @@ pub(super) fn h2syn_discrete(p: &GeneralizedPlant) -> Result<H2Solution> {
     let dk = &m * &l0;
     let bd = &bk0 * &d22;
     let k = StateSpace::with_time(&ak0 - &bd * &ck, &bk0 - &bd * &dk, ck, dk, p.sys().time())?;
-    let cl = p.sys().lft(&k)?;
-    if !cl.is_stable()? {
-        return Err(Error::Verification {
-            why: "the discrete H2 closed loop F_l(P, K) is not Schur stable".into(),
-        });
-    }
-    let norm = h2norm(&cl)?;
-    // The optimum as a sum of traces with cancellation: the comparison is made in the squares,
-    // to 2e-6 relative (the 1e-6 of the norms) plus 1e-10 of the terms' magnitude (rounding in
-    // the traces; it matters when the optimum is 0, as when y measures w exactly).
+    // The optimum as a sum of traces with cancellation (see `verified`).
     let terms = [
         (d11.transpose() * &d11).trace(),
         (b1.transpose() * &x.x * &b1).trace(),
@@ -105,22 +96,5 @@ pub(super) fn h2syn_discrete(p: &GeneralizedPlant) -> Result<H2Solution> {
         (&r1 * (&f2 * &y.x * f2.transpose() + &f0 * f0.transpose())).trace(),
         -(&r1 * &l0 * &r2 * l0.transpose()).trace(),
     ];
-    let pred2: f64 = terms.iter().sum();
-    let mag2: f64 = terms.iter().map(|t| t.abs()).sum();
-    let predicted = pred2.max(0.0).sqrt();
-    if (norm * norm - pred2).abs() > 2e-6 * pred2.abs() + 1e-10 * mag2 {
-        return Err(Error::Verification {
-            why: format!(
-                "‖F_l(P,K)‖₂ = {norm:.10e} differs from the predicted optimum {predicted:.10e}"
-            ),
-        });
-    }
-    Ok(H2Solution {
-        k,
-        closed_loop: cl,
-        norm,
-        predicted_norm: predicted,
-        x2: x.x,
-        y2: y.x,
-    })
+    super::verified(p, k, &terms, x.x, y.x)
 }

@@ -51,10 +51,7 @@ pub(crate) fn central(n: &Normalized, r: &Riccatis, gamma: f64) -> Result<StateS
     let (nz, nw, nu, ny, nx) = (n.nz(), n.nw(), n.nu(), n.ny(), n.a.nrows());
     let g2 = gamma * gamma;
     let (p1, m1) = (nz - nu, nw - ny);
-    let d1111 = n.d11.view((0, 0), (p1, m1)).into_owned();
-    let d1112 = n.d11.view((0, m1), (p1, ny)).into_owned();
-    let d1121 = n.d11.view((p1, 0), (nu, m1)).into_owned();
-    let d1122 = n.d11.view((p1, m1), (nu, ny)).into_owned();
+    let [d1111, d1112, d1121, d1122] = n.d11_blocks();
     let w1 = inv(
         &(eye(p1) * g2 - &d1111 * d1111.transpose()),
         "γ²I − D1111D1111ᵀ",

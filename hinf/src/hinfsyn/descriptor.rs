@@ -30,10 +30,7 @@ pub(crate) fn central_descriptor(n: &Normalized, r: &Riccatis, gamma: f64) -> Re
     let (nz, nw, nu, ny, nx) = (n.nz(), n.nw(), n.nu(), n.ny(), n.a.nrows());
     let g2 = gamma * gamma;
     let (p1, m1) = (nz - nu, nw - ny);
-    let d1111 = n.d11.view((0, 0), (p1, m1)).into_owned();
-    let d1112 = n.d11.view((0, m1), (p1, ny)).into_owned();
-    let d1121 = n.d11.view((p1, 0), (nu, m1)).into_owned();
-    let d1122 = n.d11.view((p1, m1), (nu, ny)).into_owned();
+    let [d1111, d1112, d1121, d1122] = n.d11_blocks();
     // D̂11 = −D1121 D1111ᵀ (γ²I − D1111 D1111ᵀ)⁻¹ D1112 − D1122 (the only inverse left: of a
     // matrix that is positive definite for every γ above the D11 bound).
     let dh11 = if p1 == 0 || m1 == 0 {

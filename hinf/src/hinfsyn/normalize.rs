@@ -40,6 +40,18 @@ impl Normalized {
     pub fn ny(&self) -> usize {
         self.c2.nrows()
     }
+    /// The blocks `[D1111 D1112; D1121 D1122]` of `D11` (rows `nz − nu`, `nu`; columns
+    /// `nw − ny`, `ny`), as the central-controller formulas name them.
+    pub fn d11_blocks(&self) -> [DMatrix<f64>; 4] {
+        let (p1, m1) = (self.nz() - self.nu(), self.nw() - self.ny());
+        let (nu, ny) = (self.nu(), self.ny());
+        [
+            self.d11.view((0, 0), (p1, m1)).into_owned(),
+            self.d11.view((0, m1), (p1, ny)).into_owned(),
+            self.d11.view((p1, 0), (nu, m1)).into_owned(),
+            self.d11.view((p1, m1), (nu, ny)).into_owned(),
+        ]
+    }
     /// `D12 = [0; I]`.
     pub fn d12(&self) -> DMatrix<f64> {
         let (nz, nu) = (self.nz(), self.nu());
