@@ -44,10 +44,7 @@ fn ab08nd_example() {
         h[1].parse().unwrap(),
         h[2].parse().unwrap(),
     );
-    let a = r.matrix_rows(n, n);
-    let b = r.matrix_rows(n, m);
-    let c = r.matrix_rows(p, n);
-    let d = r.matrix_rows(p, m);
+    let (a, b, c, d) = r.system_rows(n, m, p);
     let res = slicot_result("AB08ND");
     // The zeros are printed with 4 decimals.
     let tol = half_unit(4);
@@ -156,10 +153,7 @@ fn ab13dd_example() {
         (h[6].as_str(), h[7].as_str(), h[9].as_str()),
         ("C", "I", "D")
     );
-    let a = r.matrix_rows(n, n);
-    let b = r.matrix_rows(n, m);
-    let c = r.matrix_rows(p, n);
-    let d = r.matrix_rows(p, m);
+    let (a, b, c, d) = r.system_rows(n, m, p);
     let g = StateSpace::new(a, b, c, d).unwrap();
     let res = slicot_result("AB13DD");
     let norm = block_after(&res, "L_infty norm of the system")[0][0];
@@ -198,10 +192,7 @@ fn ab13cd_example() {
         h[1].parse().unwrap(),
         h[2].parse().unwrap(),
     );
-    let a = r.matrix_rows(n, n);
-    let b = r.matrix_rows(n, m);
-    let c = r.matrix_rows(p, n);
-    let d = r.matrix_rows(p, m);
+    let (a, b, c, d) = r.system_rows(n, m, p);
     let tol: f64 = r.reals(1)[0];
     let g = StateSpace::new(a.clone(), b.clone(), c.clone(), d.clone()).unwrap();
     let res = slicot_result("AB13CD");

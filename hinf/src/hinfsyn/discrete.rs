@@ -72,12 +72,8 @@ fn right_ltsolve(b: &DMatrix<f64>, l: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// The smallest eigenvalue of the symmetric `x` against `−tol·max(1, ‖x‖)`.
 fn psd(x: &DMatrix<f64>, what: &str, gamma: f64, tol: f64) -> Result<()> {
-    if x.is_empty() {
-        return Ok(());
-    }
-    let s = (x + x.transpose()) * 0.5;
-    let lmin = s.symmetric_eigenvalues().min();
-    let scale = s.norm().max(1.0);
+    let lmin = super::riccati::min_sym_eig(x);
+    let scale = x.norm().max(1.0);
     if lmin.is_nan() || lmin < -tol * scale {
         return Err(infeasible(format!(
             "discrete formulas at γ = {gamma:.10e}: {what} is not positive semidefinite \
@@ -176,8 +172,8 @@ pub(crate) fn central(p: &GeneralizedPlant, gamma: f64, psd_tol: f64) -> Result<
     )?;
     // R̃12 R̃22⁻¹ = ((L̃L̃ᵀ)⁻¹ R̃21)ᵀ.
     let r12 = rt.view((0, m2), (m2, p2)).into_owned();
-    let r12_r22 = ltsolve(&lt22, &lsolve(&lt22, &r12.transpose())).transpose();
     let lw = lsolve(&lt22, &r12.transpose());
+    let r12_r22 = ltsolve(&lt22, &lw).transpose();
     chol(
         &(lw.transpose() * &lw - rt.view((0, 0), (m2, m2))),
         "R̃12R̃22⁻¹R̃21 − R̃11 (the filter's Schur complement)",

@@ -56,7 +56,8 @@ fn vstack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     hstack(&a.transpose(), &b.transpose()).transpose()
 }
 
-fn min_sym_eig(x: &DMatrix<f64>) -> f64 {
+/// The smallest eigenvalue of the symmetric part of `x` (0 for an empty matrix).
+pub(super) fn min_sym_eig(x: &DMatrix<f64>) -> f64 {
     if x.is_empty() {
         return 0.0;
     }

@@ -60,6 +60,20 @@ impl ListReader {
         DMatrix::from_row_slice(rows, cols, &v)
     }
 
+    /// `A` (n×n), `B` (n×m), `C` (p×n), `D` (p×m), each given row by row, in that order.
+    pub fn system_rows(
+        &mut self,
+        n: usize,
+        m: usize,
+        p: usize,
+    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let a = self.matrix_rows(n, n);
+        let b = self.matrix_rows(n, m);
+        let c = self.matrix_rows(p, n);
+        let d = self.matrix_rows(p, m);
+        (a, b, c, d)
+    }
+
     /// A `rows×cols` matrix given column by column.
     pub fn matrix_cols(&mut self, rows: usize, cols: usize) -> DMatrix<f64> {
         let v = self.reals(rows * cols);
