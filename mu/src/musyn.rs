@@ -18,6 +18,11 @@
 //! scalings with a higher maximum order; (4) the iteration stops after `patience` iterations
 //! without a relative improvement of `min_improvement`.
 //!
+//! The H∞ assumptions A3/A4 are rank tests relative to the pencil's scale; fitted scalings
+//! with roots far from the plant's frequencies can fail them spuriously on the scaled plant.
+//! A K-step refused that way is retried with the tests at the rounding level
+//! ([`DkIteration::rank_tol`] says when), the controller still verified by `hinfsyn`.
+//!
 //! Real parametric blocks are treated as complex (D-K, not D-G-K): the bound stays valid but
 //! may be conservative.
 
@@ -110,6 +115,10 @@ pub struct DkIteration {
     /// This iteration's controller (`u = K y`), so a caller can weigh iterates of nearly
     /// equal μ by a criterion of its own.
     pub k: StateSpace,
+    /// The rank tolerance of the H∞ assumptions A3/A4 in this K-step: the user's
+    /// (`MusynOptions::hinf`), or 100ε where those tests failed on the D-scaled plant only
+    /// because of the scalings' own far-off roots (see the module docs).
+    pub rank_tol: f64,
 }
 
 /// The result of [`musyn`].
@@ -172,6 +181,8 @@ struct Iterate {
     frd: robctl_lti::Frd,
     sweep: MuSweep,
     dscales: DScales,
+    /// The A3/A4 rank tolerance the K-step's `hinfsyn` used.
+    rank_tol: f64,
 }
 
 /// The plant in balanced state coordinates (`D⁻¹AD`, `D⁻¹B`, `CD`, `D` a diagonal of powers
@@ -194,6 +205,20 @@ fn balanced(p: &GeneralizedPlant) -> Result<GeneralizedPlant> {
     )?)
 }
 
+/// The rank tolerance of the A3/A4 tests ([`robctl_hinf::AssumptionOptions::rank_tol`]) in a
+/// K-step retried after those tests failed on a plant with dynamic D-scales: a rank drop at
+/// the rounding level of the pencil (100ε). The fitted scalings are stable and minimum phase,
+/// so they add no zeros on the axis; but a root of `d̂(s)` far below the plant's own
+/// frequencies (0.003–0.2 rad/s against `‖[A − jωI, B1; C2, D21]‖ > 10⁵` on the quarter car)
+/// puts a zero of the scaled `w → y` within `10⁻⁹` of the pencil's scale from `s = 0`, which
+/// the scale-relative default takes for one on the axis. D-K then fell back to first- or
+/// second-order scalings, whose controllers cut the quarter car's RMS body acceleration on
+/// its rig by 20–36 % where the refused third- and fourth-order ones cut it by 30–35 % at the
+/// same μ (14 of 34 seeds, issue #8 notes). The
+/// controller is still verified by `hinfsyn` (closed-loop stability and norm), and μ is
+/// measured on the unscaled loop; [`DkIteration::rank_tol`] records which tolerance was used.
+const SCALED_RANK_TOL: f64 = 100.0 * f64::EPSILON;
+
 /// One K-step with the scalings `d`, and the μ sweep of the resulting closed loop.
 fn k_step(
     plant: &GeneralizedPlant,
@@ -201,14 +226,28 @@ fn k_step(
     d: DScales,
     opts: &MusynOptions,
 ) -> Result<(Iterate, f64)> {
-    // As given first; in balanced coordinates when that fails (see `balanced`).
+    // As given first; in balanced coordinates when that fails (see `balanced`); with the
+    // rank tests of A3/A4 at the rounding level when those still fail for dynamic scalings
+    // (see `SCALED_RANK_TOL`).
     let scaled = scale_plant(plant, s, &d.fits)?;
-    let (pd, mut sol) = match hinfsyn(&scaled, &opts.hinf) {
+    let mut hinf = opts.hinf.clone();
+    let mut rank_tol = hinf.assumptions.rank_tol;
+    let (pd, mut sol) = match hinfsyn(&scaled, &hinf) {
         Ok(sol) => (scaled, sol),
         Err(first) => {
             let pb = balanced(&scaled)?;
-            match hinfsyn(&pb, &opts.hinf) {
+            match hinfsyn(&pb, &hinf) {
                 Ok(sol) => (pb, sol),
+                Err(robctl_hinf::Error::Assumption {
+                    id: "A3" | "A4", ..
+                }) if d.orders.iter().any(|&q| q > 0) && rank_tol > SCALED_RANK_TOL => {
+                    hinf.assumptions.rank_tol = SCALED_RANK_TOL;
+                    rank_tol = SCALED_RANK_TOL;
+                    match hinfsyn(&pb, &hinf) {
+                        Ok(sol) => (pb, sol),
+                        Err(_) => return Err(first.into()),
+                    }
+                }
                 Err(_) => return Err(first.into()),
             }
         }
@@ -216,7 +255,7 @@ fn k_step(
     if opts.gamma_backoff > 1.0 {
         let sub = HinfOptions {
             gamma: Some(sol.gamma * opts.gamma_backoff),
-            ..opts.hinf.clone()
+            ..hinf.clone()
         };
         // The suboptimal design exists whenever the optimal one does (γ > γ_opt); should
         // it fail numerically, the optimal controller is kept.
@@ -240,6 +279,7 @@ fn k_step(
             frd,
             sweep,
             dscales: d,
+            rank_tol,
         },
         sol.gamma,
     ))
@@ -447,6 +487,7 @@ fn record(iteration: usize, gamma: f64, x: &Iterate, d_fitted_bound: f64) -> DkI
         d_fitted_bound,
         k_order: x.k.nx(),
         k: x.k.clone(),
+        rank_tol: x.rank_tol,
     }
 }
 
@@ -522,5 +563,68 @@ mod tests {
         for (x, y) in a.responses().iter().zip(b.responses()) {
             assert!((x - y).norm() <= 1e-10 * (1.0 + x.norm()));
         }
+    }
+}
+
+#[cfg(test)]
+mod rank_retry_tests {
+    use super::*;
+    use nalgebra::dmatrix;
+    use robctl_lti::StateSpace;
+
+    /// `z₁ = ½·s/(s + 1000)·w₂`, `z₂ = x₂ + 0.1u`, `y = w₁ + s/(s + 1000)·w₂ + x₂` with
+    /// `ẋ₂ = −x₂ + u`: at `s = 0` only `w₁` reaches `y` and `z₁` vanishes (like the quarter
+    /// car's accelerations), so a scaling `d₁ = (s + 1)/(s + ε)` (stable, minimum phase) puts
+    /// a zero of the scaled `w → y` at `−ε`, `ε/1000` from the axis relative to the pencil's
+    /// scale (ε = 10⁻⁷ below), while its large gain at `s = 0` meets no signal in `z₁`.
+    fn plant() -> GeneralizedPlant {
+        let sys = StateSpace::new(
+            dmatrix![-1000.0, 0.0; 0.0, -1.0],
+            dmatrix![0.0, 1000.0, 0.0; 0.0, 0.0, 1.0],
+            dmatrix![-0.5, 0.0; 0.0, 1.0; -1.0, 1.0],
+            dmatrix![0.0, 0.5, 0.0; 0.0, 0.0, 0.1; 1.0, 1.0, 0.0],
+        )
+        .unwrap();
+        GeneralizedPlant::new(sys, 1, 1).unwrap()
+    }
+
+    fn scales(eps: f64) -> DScales {
+        let d1 = StateSpace::new(
+            dmatrix![-eps],
+            dmatrix![1.0],
+            dmatrix![1.0 - eps],
+            dmatrix![1.0],
+        )
+        .unwrap();
+        DScales {
+            fits: vec![d1, StateSpace::gain(dmatrix![1.0]).unwrap()],
+            orders: vec![1, 0],
+            fitted_bound: f64::NAN,
+            pointwise_peak: f64::NAN,
+            tried: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_scaling_root_near_the_origin_is_not_taken_for_an_axis_zero() {
+        let s = BlockStructure::from_blk(&[[1, 1], [1, 1]]).unwrap();
+        let mut o = MusynOptions::new(
+            (0..40)
+                .map(|k| 10f64.powf(-2.0 + 4.0 * k as f64 / 39.0))
+                .collect(),
+        );
+        o.gamma_backoff = 1.03;
+        // An ordinary root: the user's tolerance.
+        let (x, _) = k_step(&plant(), &s, scales(0.5), &o).unwrap();
+        assert_eq!(x.rank_tol, o.hinf.assumptions.rank_tol);
+        // A root at 1e-7: hinfsyn alone refuses the scaled plant (A4) ...
+        let scaled = scale_plant(&plant(), &s, &scales(1e-7).fits).unwrap();
+        let e = hinfsyn(&balanced(&scaled).unwrap(), &o.hinf).unwrap_err();
+        assert!(e.to_string().contains("A4"), "{e}");
+        // ... the K-step retries at the rounding level, and the loop it returns is stable.
+        let (x, gamma) = k_step(&plant(), &s, scales(1e-7), &o).unwrap();
+        assert_eq!(x.rank_tol, SCALED_RANK_TOL);
+        assert!(x.closed_loop.is_stable().unwrap());
+        assert!(x.sweep.peak_upper() <= gamma * (1.0 + 1e-6));
     }
 }
