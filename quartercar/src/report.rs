@@ -299,6 +299,7 @@ fn set_synthesis(doc: &mut Value, f: &SynthesisFigures) {
                 h.mu_peak_freq / (2.0 * std::f64::consts::PI),
             );
             set_num(&mut v, "d_fitted_bound", h.d_fitted_bound);
+            set_num(&mut v, "hinf_rank_tol", h.rank_tol);
             v
         })
         .collect();
@@ -307,7 +308,11 @@ fn set_synthesis(doc: &mut Value, f: &SynthesisFigures) {
         .iterates
         .iter()
         .map(|c| {
-            let mut v = json!({ "iteration": c.iteration, "eligible": c.eligible });
+            let mut v = json!({
+                "iteration": c.iteration,
+                "mu_within_tolerance": c.mu_within_tolerance,
+                "eligible": c.eligible,
+            });
             set_num(&mut v, "mu_peak", c.mu_peak);
             if let Some(p) = &c.prediction {
                 set_num(&mut v, "predicted_rms_ab", p.rms_ab);
@@ -530,8 +535,9 @@ pub fn to_markdown(report: &Value, targets: Option<&Value>) -> String {
         s.push_str(&format!(
             "The controller is D-K iteration {c} (μ_RP {mc:.4}; the best, {mb:.4}, is iteration \
              {b}): of the iterates within 0.05 of the best μ and predicted to saturate i_v no \
-             more than 0.4 % of the time (or than the best), the one with the least RMS body \
-             acceleration predicted on the identified model (`synthesis.iterates_weighed`).\n\n"
+             more than 0.4 % of the time, the one with the least RMS body acceleration \
+             predicted on the identified model (if none is, the one predicted to saturate \
+             least; `synthesis.iterates_weighed`).\n\n"
         ));
     }
     if let Some(seed) = report.get("seed") {

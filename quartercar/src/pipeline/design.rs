@@ -262,20 +262,31 @@ pub struct IterateChoice {
     /// Its predicted comfort on the identified model (`None` if the prediction failed, e.g.
     /// an unstable nominal loop).
     pub prediction: Option<ComfortPrediction>,
-    /// Whether it was eligible: μ within the tolerance of the best and the predicted
-    /// saturation within its limit.
+    /// Whether its peak μ_RP is within [`DesignOptions::iterate_mu_tolerance`] of the best
+    /// (the μ-best iterate itself always is).
+    pub mu_within_tolerance: bool,
+    /// Whether it was eligible: μ within the tolerance and the predicted saturation within
+    /// [`DesignOptions::max_predicted_saturation`].
     pub eligible: bool,
 }
 
-/// Index of the eligible iterate with the least predicted RMS a_b, or `best` if none is.
+/// The iterate used: of the eligible ones, the one with the least predicted RMS a_b; if none
+/// is eligible, of those within the μ tolerance, the one predicted to saturate least (comfort
+/// is of no use to a controller that saturates: on seed 321 the μ-best fallback saturated
+/// 1.4 % of the samples on the rig, against 1 % allowed); without predictions, `best`.
 fn choose_iterate(iterates: &[IterateChoice], best: usize) -> usize {
-    iterates
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.eligible)
-        .filter_map(|(i, c)| c.prediction.map(|p| (i, p.rms_ab)))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map_or(best, |(i, _)| i)
+    let least = |ok: &dyn Fn(&IterateChoice) -> bool, key: &dyn Fn(&ComfortPrediction) -> f64| {
+        iterates
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| ok(c))
+            .filter_map(|(i, c)| c.prediction.as_ref().map(|p| (i, key(p))))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    };
+    least(&|c| c.eligible, &|p| p.rms_ab)
+        .or_else(|| least(&|c| c.mu_within_tolerance, &|p| p.saturation))
+        .unwrap_or(best)
 }
 
 /// One Hankel-norm approximation of the full controller, as the reduction judged it.
@@ -348,12 +359,12 @@ pub struct DesignOptions {
     pub gamma_backoff: f64,
     /// D-K iterates whose peak μ_RP is within this of the best one's (default 0.05, the
     /// reduction's S6 budget) are weighed by predicted comfort, when the best μ is below 1:
-    /// the one with the least predicted RMS a_b (identified model, the road of `Wr`'s shape
-    /// with RMS `road_rms`) is used, among the μ-best iterate and those predicted to
-    /// saturate at most `max_predicted_saturation` or as much as the μ-best, whichever is more. μ alone does not rank controllers for comfort: on
-    /// 3 of 14 seeds the μ-best iterate (μ 0.77–0.79) amplified a_b by 5–6 dB over 20–30 Hz
-    /// and cut its RMS on the rig by 17–20 %, while an iterate 0.025–0.031 higher in μ cut it
-    /// by 23–29 % (issue #8 notes).
+    /// of those predicted to saturate at most `max_predicted_saturation`, the one with the
+    /// least predicted RMS a_b (identified model, the road of `Wr`'s shape with RMS
+    /// `road_rms`) is used; if none is, the one predicted to saturate least. μ alone does not
+    /// rank controllers for comfort: on 3 of 14 seeds the μ-best iterate (μ 0.77–0.79)
+    /// amplified a_b by 5–6 dB over 20–30 Hz and cut its RMS on the rig by 17–20 %, while an
+    /// iterate 0.025–0.031 higher in μ cut it by 23–29 % (issue #8 notes).
     /// 0 keeps the μ-best iterate.
     pub iterate_mu_tolerance: f64,
     /// RMS of the road displacement \[m\] for the comfort prediction (default 0.004, the
@@ -361,9 +372,10 @@ pub struct DesignOptions {
     pub road_rms: f64,
     /// The largest predicted fraction of time at `|i_v| ≥ 0.999` an iterate may have to be
     /// weighed (default 0.004: below half of TARGETS.md V11's 1 %, since the Gaussian
-    /// prediction ran up to 2× below the rig's count). Over 34 seed triples 0.002 left V9
-    /// (RMS reduction ≥ 20 %) missed on one more (seed 241: 0.193 against 0.345), and the
-    /// rig's saturation stayed below 0.51 % wherever an iterate other than the μ-best was used.
+    /// prediction ran up to 2.3× below the rig's count). The μ-best iterate is not exempt:
+    /// over 34 seed triples it was the most comfortable one on seed 41, predicted at 0.40 %
+    /// and saturating 0.94 % on the rig; without the exemption the rig's largest count was
+    /// 0.71 % and the smallest RMS reduction (V9) 0.27 against 0.20 required.
     pub max_predicted_saturation: f64,
 }
 
@@ -489,22 +501,22 @@ pub fn design_from_models(
         .iter()
         .map(|h| predict_comfort(g, &h.k, &wr, opts.road_rms, SATURATION_LEVEL).ok())
         .collect();
-    // The μ-best iterate is always eligible; another must not be predicted to saturate more
-    // than the limit or the μ-best one, whichever is larger.
-    let sat_limit = predictions[dk.best_iteration].map_or(opts.max_predicted_saturation, |p| {
-        p.saturation.max(opts.max_predicted_saturation)
-    });
+    // Eligible: μ within the tolerance of the best and the predicted saturation within the
+    // limit (`choose_iterate` says what happens when none is).
+    let sat_limit = opts.max_predicted_saturation;
     let iterates: Vec<IterateChoice> = dk
         .history
         .iter()
         .zip(predictions)
-        .map(|(h, prediction)| IterateChoice {
-            iteration: h.iteration,
-            mu_peak: h.mu_peak,
-            prediction,
-            eligible: h.iteration == dk.best_iteration
-                || (h.mu_peak <= dk.mu_peak + tol
-                    && prediction.is_some_and(|p| p.saturation <= sat_limit)),
+        .map(|(h, prediction)| {
+            let mu_ok = h.iteration == dk.best_iteration || h.mu_peak <= dk.mu_peak + tol;
+            IterateChoice {
+                iteration: h.iteration,
+                mu_peak: h.mu_peak,
+                prediction,
+                mu_within_tolerance: mu_ok,
+                eligible: mu_ok && prediction.is_some_and(|p| p.saturation <= sat_limit),
+            }
         })
         .collect();
     let pick = choose_iterate(&iterates, dk.best_iteration);
@@ -632,7 +644,7 @@ pub fn design_from_models(
 mod tests {
     use super::*;
 
-    fn choice(iteration: usize, rms_ab: f64, eligible: bool) -> IterateChoice {
+    fn choice(iteration: usize, rms_ab: f64, saturation: f64, eligible: bool) -> IterateChoice {
         IterateChoice {
             iteration,
             mu_peak: 0.8,
@@ -641,8 +653,9 @@ mod tests {
                 rms_ab_open_loop: 1.0,
                 rms_reduction: 1.0 - rms_ab,
                 sigma_iv: 0.2,
-                saturation: 0.0,
+                saturation,
             }),
+            mu_within_tolerance: eligible,
             eligible,
         }
     }
@@ -650,18 +663,33 @@ mod tests {
     #[test]
     fn the_eligible_iterate_of_least_predicted_rms_is_chosen() {
         let its = vec![
-            choice(0, 0.1, false), // least RMS, but not eligible (e.g. μ > 1)
-            choice(1, 0.5, true),  // the μ-best
-            choice(2, 0.3, true),
-            choice(3, 0.4, true),
+            choice(0, 0.1, 0.0, false), // least RMS, but not eligible (e.g. μ > 1)
+            choice(1, 0.5, 0.0, true),  // the μ-best
+            choice(2, 0.3, 0.0, true),
+            choice(3, 0.4, 0.0, true),
         ];
         assert_eq!(choose_iterate(&its, 1), 2);
         // Nothing else eligible, or no prediction: the μ-best.
-        let mut its = vec![choice(0, 0.1, false), choice(1, 0.5, true)];
+        let mut its = vec![choice(0, 0.1, 0.0, false), choice(1, 0.5, 0.0, true)];
         assert_eq!(choose_iterate(&its, 1), 1);
         its[1].prediction = None;
         assert_eq!(choose_iterate(&its, 1), 1);
         assert_eq!(choose_iterate(&[], 0), 0);
+    }
+
+    #[test]
+    fn without_an_eligible_iterate_the_least_saturating_within_mu_is_chosen() {
+        // All within the μ tolerance, all predicted above the saturation limit.
+        let mut its = vec![
+            choice(0, 0.1, 0.0, false), // μ > 1: never
+            choice(1, 0.3, 0.020, false),
+            choice(2, 0.2, 0.008, false), // the μ-best, but saturating more than 3
+            choice(3, 0.4, 0.005, false),
+        ];
+        for c in &mut its[1..] {
+            c.mu_within_tolerance = true;
+        }
+        assert_eq!(choose_iterate(&its, 2), 3);
     }
 
     #[test]
