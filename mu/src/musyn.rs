@@ -24,13 +24,16 @@
 //! ([`DkIteration::rank_tol`] says when), the controller still verified by `hinfsyn`.
 //!
 //! Real parametric blocks are treated as complex (D-K, not D-G-K): the bound stays valid but
-//! may be conservative.
+//! may be conservative. A repeated scalar `δI_k` of size `k > 1` is scaled by `d(s)·I_k`, the
+//! scalings of a full `k×k` block, not by a `k×k` matrix `D(s)`: valid, but the K-step then
+//! bounds the full-block relaxation's μ, which may lie above μ with `δI_k` (the history's
+//! peaks are measured with `δI_k` itself).
 
 use robctl_hinf::{GeneralizedPlant, HinfOptions, hinfsyn};
 use robctl_lti::StateSpace;
 
 use crate::dscale::{DScaleOptions, DScales, fit_dscales, scale_plant};
-use crate::structure::BlockStructure;
+use crate::structure::{Block, BlockStructure};
 use crate::sweep::{MuSweep, mu_sweep_frd};
 use crate::{Error, Result};
 
@@ -219,17 +222,38 @@ fn balanced(p: &GeneralizedPlant) -> Result<GeneralizedPlant> {
 /// measured on the unscaled loop; [`DkIteration::rank_tol`] records which tolerance was used.
 const SCALED_RANK_TOL: f64 = 100.0 * f64::EPSILON;
 
-/// One K-step with the scalings `d`, and the μ sweep of the resulting closed loop.
+/// The structure whose D-scales the D-step fits: `structure` with every repeated scalar
+/// `δI_k` of size `k > 1` relaxed to a full `k×k` complex block. The scalings that commute
+/// with a full block, `d·I_k`, commute with `δI_k` too, so they are valid (if conservative)
+/// scalings of the repeated block; the full `k×k` matrix scalings of `δI_k` are not fitted.
+/// μ itself is always measured on `structure`.
+fn scaling_structure(structure: &BlockStructure) -> Result<BlockStructure> {
+    let blocks = structure
+        .blocks()
+        .iter()
+        .map(|b| match *b {
+            Block::RepeatedComplex(k) | Block::RepeatedReal(k) if k > 1 => {
+                Block::Full { rows: k, cols: k }
+            }
+            other => other,
+        })
+        .collect();
+    BlockStructure::new(blocks)
+}
+
+/// One K-step with the scalings `d` laid out on `ds` (the partition of `s`; see
+/// [`scaling_structure`]), and the μ sweep of the resulting closed loop on `s`.
 fn k_step(
     plant: &GeneralizedPlant,
     s: &BlockStructure,
+    ds: &BlockStructure,
     d: DScales,
     opts: &MusynOptions,
 ) -> Result<(Iterate, f64)> {
     // As given first; in balanced coordinates when that fails (see `balanced`); with the
     // rank tests of A3/A4 at the rounding level when those still fail for dynamic scalings
     // (see `SCALED_RANK_TOL`).
-    let scaled = scale_plant(plant, s, &d.fits)?;
+    let scaled = scale_plant(plant, ds, &d.fits)?;
     let mut hinf = opts.hinf.clone();
     let mut rank_tol = hinf.assumptions.rank_tol;
     let (pd, mut sol) = match hinfsyn(&scaled, &hinf) {
@@ -294,8 +318,7 @@ fn k_step(
 ///
 /// # Errors
 /// [`Error::Argument`] for bad options; [`Error::Dimension`] if the structure does not match
-/// the plant's `w → z` partition; [`Error::NotImplemented`] for repeated scalar blocks of
-/// size > 1; the K-step's error ([`Error::Hinf`]) if iteration 0 fails (later failures stop
+/// the plant's `w → z` partition; the K-step's error ([`Error::Hinf`]) if iteration 0 fails (later failures stop
 /// the iteration and are reported in [`Musyn::stopped`]).
 ///
 /// # Example
@@ -335,11 +358,14 @@ pub fn musyn(
             found: format!("{}×{}", plant.nz(), plant.nw()),
         });
     }
+    // Repeated scalars of size > 1 get scalar scalings d·I (see `scaling_structure`).
+    let ds = scaling_structure(structure)?;
+    let relaxed = ds != *structure;
     let d0 = match &opts.initial_dscales {
-        None => DScales::identity(structure)?,
-        Some(fits) => initial(structure, fits)?,
+        None => DScales::identity(&ds)?,
+        Some(fits) => initial(&ds, fits)?,
     };
-    let (first, gamma0) = k_step(plant, structure, d0, opts)?;
+    let (first, gamma0) = k_step(plant, structure, &ds, d0, opts)?;
     let mut history = vec![record(0, gamma0, &first, f64::NAN)];
     let mut best = first;
     let mut best_iteration = 0;
@@ -365,7 +391,12 @@ pub fn musyn(
         let mut outcome = None;
         let mut why = String::new();
         loop {
-            match fit_dscales(&best.frd, structure, &best.sweep, &dopt) {
+            let fit = if relaxed {
+                mu_sweep_frd(&best.frd, &ds).and_then(|sw| fit_dscales(&best.frd, &ds, &sw, &dopt))
+            } else {
+                fit_dscales(&best.frd, structure, &best.sweep, &dopt)
+            };
+            match fit {
                 Ok(d) => {
                     // The same D orders from the same best iterate give the same K again.
                     let attempt = (best_iteration, d.orders.clone());
@@ -380,7 +411,7 @@ pub fn musyn(
                     tried_from_best.push(attempt);
                     let q = d.orders.iter().copied().max().unwrap_or(0);
                     let fitted = d.fitted_bound;
-                    match k_step(plant, structure, d, opts) {
+                    match k_step(plant, structure, &ds, d, opts) {
                         Ok(x) => {
                             outcome = Some((x, fitted));
                             break;
@@ -615,14 +646,14 @@ mod rank_retry_tests {
         );
         o.gamma_backoff = 1.03;
         // An ordinary root: the user's tolerance.
-        let (x, _) = k_step(&plant(), &s, scales(0.5), &o).unwrap();
+        let (x, _) = k_step(&plant(), &s, &s, scales(0.5), &o).unwrap();
         assert_eq!(x.rank_tol, o.hinf.assumptions.rank_tol);
         // A root at 1e-7: hinfsyn alone refuses the scaled plant (A4) ...
         let scaled = scale_plant(&plant(), &s, &scales(1e-7).fits).unwrap();
         let e = hinfsyn(&balanced(&scaled).unwrap(), &o.hinf).unwrap_err();
         assert!(e.to_string().contains("A4"), "{e}");
         // ... the K-step retries at the rounding level, and the loop it returns is stable.
-        let (x, gamma) = k_step(&plant(), &s, scales(1e-7), &o).unwrap();
+        let (x, gamma) = k_step(&plant(), &s, &s, scales(1e-7), &o).unwrap();
         assert_eq!(x.rank_tol, SCALED_RANK_TOL);
         assert!(x.closed_loop.is_stable().unwrap());
         assert!(x.sweep.peak_upper() <= gamma * (1.0 + 1e-6));

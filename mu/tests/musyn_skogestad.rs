@@ -242,3 +242,43 @@ fn skogestad_distillation_book_dscale_reaches_robust_performance() {
         sol.k.nx()
     );
 }
+
+/// The same column with one uncertain gain common to both inputs: Δ = diag(δI₂, Δ_P), a
+/// repeated complex scalar of size 2. D-K scales δI₂ by d(s)·I₂ (the scalings of a full
+/// 2×2 block), so each K-step's γ bounds the full-block relaxation's μ, which bounds μ with
+/// δI₂; the history's μ is measured with δI₂ itself. Measured: 1.1796, 1.0374, 1.0334,
+/// 1.0283 in three iterations, equal to the full-block relaxation's μ to 5 digits and to the
+/// D-K with independent δ₁, δ₂ (whose two fitted scalings coincide here by the symmetry of
+/// the weights).
+#[test]
+fn repeated_scalar_uncertainty_is_synthesized_with_scalar_scalings() {
+    let (p, _, mut o) = problem();
+    o.max_iterations = 3;
+    let s = BlockStructure::from_blk(&[[2, 0], [2, 2]]).unwrap();
+    let r = musyn(&p, &s, &o).unwrap();
+    let full = BlockStructure::from_blk(&[[2, 2], [2, 2]]).unwrap();
+    eprintln!(
+        "peak μ per iteration: {:?}; stopped: {}",
+        r.history.iter().map(|h| h.mu_peak).collect::<Vec<_>>(),
+        r.stopped
+    );
+    assert!(r.history.len() >= 2, "no D-step was taken: {}", r.stopped);
+    for h in &r.history {
+        let cl = p.sys().lft(&h.k).unwrap();
+        let m = cl.freqresp(&o.freqs).unwrap();
+        let relaxed = mu_sweep_frd(&m, &full).unwrap().peak_upper();
+        // μ(δI₂) ≤ μ(full 2×2 block) ≤ γ, each to its tolerance.
+        assert!(
+            h.mu_peak <= relaxed * (1.0 + 1e-6),
+            "{} > {relaxed}",
+            h.mu_peak
+        );
+        assert!(
+            relaxed <= h.gamma * (1.0 + 1e-6),
+            "{relaxed} > γ {}",
+            h.gamma
+        );
+    }
+    assert!(r.mu_peak <= r.history[0].mu_peak);
+    assert!(r.closed_loop.is_stable().unwrap());
+}
