@@ -26,6 +26,11 @@ fn siso(a: f64, b: f64, c: f64, d: f64) -> StateSpace {
 }
 
 fn plant() -> GeneralizedPlant {
+    plant_with_second_weight(1.0)
+}
+
+/// The plant with the second input's uncertainty weight scaled by `g2` (the book: 1).
+fn plant_with_second_weight(g2: f64) -> GeneralizedPlant {
     let k = dmatrix![87.8, -86.4; 108.2, -109.6];
     let ag = DMatrix::identity(2, 2) * (-1.0 / 75.0);
     let bg = &k / 75.0;
@@ -49,8 +54,9 @@ fn plant() -> GeneralizedPlant {
     // w_I = 2 − 3.6/(s + 2); w_P = 0.5 + 0.5 (0.1 − 1e-6)/(s + 1e-6).
     let wi = siso(-2.0, 1.0, -3.6, 2.0);
     let wp = siso(-1e-6, 1.0, 0.5 * (0.1 - 1e-6), 0.5);
+    let wi2 = siso(-2.0, 1.0, -3.6 * g2, 2.0 * g2);
     let one = StateSpace::gain(dmatrix![1.0]).unwrap();
-    let w = append(&[&wi, &wi, &wp, &wp, &one, &one]).unwrap();
+    let w = append(&[&wi, &wi2, &wp, &wp, &one, &one]).unwrap();
     let p = (&(&w * &l).unwrap() * &x).unwrap();
     GeneralizedPlant::new(p, 2, 2).unwrap()
 }
@@ -243,31 +249,36 @@ fn skogestad_distillation_book_dscale_reaches_robust_performance() {
     );
 }
 
-/// The same column with one uncertain gain common to both inputs: Δ = diag(δI₂, Δ_P), a
-/// repeated complex scalar of size 2. D-K scales δI₂ by d(s)·I₂ (the scalings of a full
-/// 2×2 block), so each K-step's γ bounds the full-block relaxation's μ, which bounds μ with
-/// δI₂; the history's μ is measured with δI₂ itself. Measured: 1.1796, 1.0374, 1.0334,
-/// 1.0283 in three iterations, equal to the full-block relaxation's μ to 5 digits and to the
-/// D-K with independent δ₁, δ₂ (whose two fitted scalings coincide here by the symmetry of
-/// the weights).
+/// The same column with one uncertain gain common to both inputs, the second weighted by
+/// 0.3: Δ = diag(δI₂, Δ_P), a repeated complex scalar of size 2. D-K scales δI₂ by d(s)·I₂
+/// (the scalings of a full 2×2 block), so each K-step's γ bounds the full-block relaxation's
+/// μ, which bounds μ with δI₂; the history's μ is measured with δI₂ itself, and is below the
+/// relaxation's here (measured: 0.9290 against 0.9312 at iteration 0, 0.8529 against 0.8542
+/// after three iterations).
 #[test]
 fn repeated_scalar_uncertainty_is_synthesized_with_scalar_scalings() {
-    let (p, _, mut o) = problem();
+    let (_, _, mut o) = problem();
+    let p = plant_with_second_weight(0.3);
     o.max_iterations = 3;
     let s = BlockStructure::from_blk(&[[2, 0], [2, 2]]).unwrap();
     let r = musyn(&p, &s, &o).unwrap();
     let full = BlockStructure::from_blk(&[[2, 2], [2, 2]]).unwrap();
-    eprintln!(
-        "peak μ per iteration: {:?}; stopped: {}",
-        r.history.iter().map(|h| h.mu_peak).collect::<Vec<_>>(),
-        r.stopped
-    );
     assert!(r.history.len() >= 2, "no D-step was taken: {}", r.stopped);
     for h in &r.history {
         let cl = p.sys().lft(&h.k).unwrap();
         let m = cl.freqresp(&o.freqs).unwrap();
+        let own = mu_sweep_frd(&m, &s).unwrap().peak_upper();
         let relaxed = mu_sweep_frd(&m, &full).unwrap().peak_upper();
-        // μ(δI₂) ≤ μ(full 2×2 block) ≤ γ, each to its tolerance.
+        eprintln!(
+            "iteration {}: μ(δI₂) {:.4}, relaxation {relaxed:.4}, γ {:.4}, D orders {:?}",
+            h.iteration, h.mu_peak, h.gamma, h.d_orders
+        );
+        // The history measures μ with δI₂; μ(δI₂) ≤ μ(full 2×2 block) ≤ γ.
+        assert!(
+            (h.mu_peak - own).abs() <= 1e-9 * own,
+            "{} vs {own}",
+            h.mu_peak
+        );
         assert!(
             h.mu_peak <= relaxed * (1.0 + 1e-6),
             "{} > {relaxed}",
