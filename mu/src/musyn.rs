@@ -217,9 +217,9 @@ fn balanced(p: &GeneralizedPlant) -> Result<GeneralizedPlant> {
 /// the scale-relative default takes for one on the axis. D-K then fell back to first- or
 /// second-order scalings, whose controllers cut the quarter car's RMS body acceleration on
 /// its rig by 20–36 % where the refused third- and fourth-order ones cut it by 30–35 % at the
-/// same μ (14 of 34 seeds, issue #8 notes). The
-/// controller is still verified by `hinfsyn` (closed-loop stability and norm), and μ is
-/// measured on the unscaled loop; [`DkIteration::rank_tol`] records which tolerance was used.
+/// same μ (14 of 34 seeds, issue #8 notes). The controller is still verified by `hinfsyn`
+/// (closed-loop stability and norm), and μ is measured on the unscaled loop;
+/// [`DkIteration::rank_tol`] records which tolerance was used.
 const SCALED_RANK_TOL: f64 = 100.0 * f64::EPSILON;
 
 /// The structure whose D-scales the D-step fits: `structure` with every repeated scalar
@@ -318,8 +318,8 @@ fn k_step(
 ///
 /// # Errors
 /// [`Error::Argument`] for bad options; [`Error::Dimension`] if the structure does not match
-/// the plant's `w → z` partition; the K-step's error ([`Error::Hinf`]) if iteration 0 fails (later failures stop
-/// the iteration and are reported in [`Musyn::stopped`]).
+/// the plant's `w → z` partition; the K-step's error ([`Error::Hinf`]) if iteration 0 fails
+/// (later failures stop the iteration and are reported in [`Musyn::stopped`]).
 ///
 /// # Example
 /// ```
