@@ -255,7 +255,6 @@ fn k_step(
     // (see `SCALED_RANK_TOL`).
     let scaled = scale_plant(plant, ds, &d.fits)?;
     let mut hinf = opts.hinf.clone();
-    let mut rank_tol = hinf.assumptions.rank_tol;
     let (pd, mut sol) = match hinfsyn(&scaled, &hinf) {
         Ok(sol) => (scaled, sol),
         Err(first) => {
@@ -264,9 +263,10 @@ fn k_step(
                 Ok(sol) => (pb, sol),
                 Err(robctl_hinf::Error::Assumption {
                     id: "A3" | "A4", ..
-                }) if d.orders.iter().any(|&q| q > 0) && rank_tol > SCALED_RANK_TOL => {
+                }) if d.orders.iter().any(|&q| q > 0)
+                    && hinf.assumptions.rank_tol > SCALED_RANK_TOL =>
+                {
                     hinf.assumptions.rank_tol = SCALED_RANK_TOL;
-                    rank_tol = SCALED_RANK_TOL;
                     match hinfsyn(&pb, &hinf) {
                         Ok(sol) => (pb, sol),
                         Err(_) => return Err(first.into()),
@@ -303,7 +303,7 @@ fn k_step(
             frd,
             sweep,
             dscales: d,
-            rank_tol,
+            rank_tol: hinf.assumptions.rank_tol,
         },
         sol.gamma,
     ))

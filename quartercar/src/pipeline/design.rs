@@ -503,7 +503,6 @@ pub fn design_from_models(
         .collect();
     // Eligible: μ within the tolerance of the best and the predicted saturation within the
     // limit (`choose_iterate` says what happens when none is).
-    let sat_limit = opts.max_predicted_saturation;
     let iterates: Vec<IterateChoice> = dk
         .history
         .iter()
@@ -515,7 +514,8 @@ pub fn design_from_models(
                 mu_peak: h.mu_peak,
                 prediction,
                 mu_within_tolerance: mu_ok,
-                eligible: mu_ok && prediction.is_some_and(|p| p.saturation <= sat_limit),
+                eligible: mu_ok
+                    && prediction.is_some_and(|p| p.saturation <= opts.max_predicted_saturation),
             }
         })
         .collect();
