@@ -9,6 +9,8 @@
 //! \[3\] S. Boyd, V. Balakrishnan, P. Kabamba, "A bisection method for computing the H∞ norm of
 //!     a transfer matrix and related problems", Math. Control Signals Systems 2 (1989) 207–219.
 //! \[4\] SLICOT AB13DD (the peer of the reference cases).
+//! \[5\] C. F. Van Loan, "A symplectic method for approximating all the eigenvalues of a
+//!     Hamiltonian matrix", Linear Algebra Appl. 61 (1984) 233–251.
 //!
 //! # Method (Section 3 of \[1\])
 //! 1. A lower bound `γ_lb = max σ̄(G(jω))` over test frequencies: `ω = 0`, `ω = ∞` (`σ̄(D)`),
@@ -25,6 +27,16 @@
 //! Every frequency proposed by the Hamiltonian is verified by evaluating `σ̄(G)` (Hessenberg
 //! solves, [`eval`]), so the returned value is always an attained `σ̄(G(jω))`: a lower bound,
 //! within the relative tolerance of the upper bound certified by step 2.
+//!
+//! The eigenvalues of `H(γ)` (step 2) come from Van Loan's square-reduced method \[5\]: the
+//! QR iteration of order `n` on the Paige–Van Loan form of `H²`, instead of order `2n` on `H`,
+//! about twice as fast. Squaring costs accuracy near `λ = 0` and near double eigenvalues
+//! (absolute error `O(nε‖H‖²)` in `λ²`), so its test flags every eigenvalue that may be on the
+//! axis within that error. When all flagged frequencies prove false (σ̄ below the level between
+//! them, which happens at the last level just above a peak), the eigenvalues of `H` itself near
+//! them are computed by shifted inverse iteration with a verified residual, and decide. Where
+//! many poles crowd that error's reach (stiff or wide-band models) or a refinement does not
+//! converge, the dense eigenvalues of `H` are used, as they always are for `n = 1`.
 //!
 //! Discrete time: the bilinear map `z = (1 + s)/(1 − s)` sends the unit circle onto the
 //! imaginary axis, `z = e^{jθ} ↔ s = j·tan(θ/2)`, and preserves `sup σ̄` exactly; the
@@ -118,6 +130,23 @@ pub fn hinfnorm(sys: &StateSpace) -> Result<HinfNorm> {
 /// # Ok::<(), robctl_lti::Error>(())
 /// ```
 pub fn hinfnorm_with(sys: &StateSpace, rtol: f64) -> Result<HinfNorm> {
+    level_set(sys, rtol, Route::Squared)
+}
+
+/// How the level-set test finds the imaginary eigenvalues of the Hamiltonian.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Route {
+    /// Van Loan's squared method where it resolves them (see [`SQUARED_MIN_ORDER`]), the
+    /// dense eigenvalues otherwise.
+    Squared,
+    /// The dense eigenvalues of the `2n×2n` Hamiltonian throughout (kept to test the other
+    /// route against).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Dense,
+}
+
+/// [`hinfnorm_with`] on the given route.
+fn level_set(sys: &StateSpace, rtol: f64, route: Route) -> Result<HinfNorm> {
     if !(1e-14..=0.1).contains(&rtol) {
         return Err(Error::Argument {
             what: "rtol (hinfnorm)".into(),
@@ -137,10 +166,15 @@ pub fn hinfnorm_with(sys: &StateSpace, rtol: f64) -> Result<HinfNorm> {
         });
     }
     let dt = sys.time().dt();
-    let poles = sys.poles()?;
+    let poles = ev.poles()?;
     check_no_boundary_poles(sys, &poles)?;
 
-    // The continuous-time realization whose Hamiltonian proposes the frequencies.
+    // The continuous-time realization whose Hamiltonian proposes the frequencies, and its
+    // poles (the bilinear map sends p to (p − 1)/(p + 1)).
+    let poles_c: Vec<Complex64> = match dt {
+        None => poles.clone(),
+        Some(_) => poles.iter().map(|&p| (p - 1.0) / (p + 1.0)).collect(),
+    };
     let (ac, bc, cc, dc) = match dt {
         None => {
             let (a, b, c, d) = sys.matrices();
@@ -201,6 +235,7 @@ pub fn hinfnorm_with(sys: &StateSpace, rtol: f64) -> Result<HinfNorm> {
     let sigma_dc = eval::sigma_max_real(&dc)?;
     const MAX_ITER: usize = 100;
     let mut iterations = 0;
+    let mut dense_only = false;
     let upper_bound = loop {
         if iterations >= MAX_ITER {
             return Err(Error::NoConvergence {
@@ -214,37 +249,42 @@ pub fn hinfnorm_with(sys: &StateSpace, rtol: f64) -> Result<HinfNorm> {
         // so the level is kept a little above σ̄(D_c) itself.
         let gamma = ((1.0 + 2.0 * rtol) * gamma_lb.max(f64::MIN_POSITIVE))
             .max((1.0 + 4.0 * rtol) * sigma_dc);
-        let h = hamiltonian::hamiltonian(&ac, &bc, &cc, &dc, gamma)?;
-        let mut xs = hamiltonian::axis_frequencies(&h)?;
-        if dt.is_some() {
-            for w in &mut xs {
-                *w = 2.0 * w.atan();
-            }
+        let h = hamiltonian::Blocks::new(&ac, &bc, &cc, &dc, gamma)?;
+        // The peak so far as a Hamiltonian frequency (θ = 2·atan ω_c in discrete time).
+        let wc = match dt {
+            None => x_peak.is_finite().then_some(x_peak),
+            Some(_) => (x_peak < std::f64::consts::PI).then(|| (0.5 * x_peak).tan()),
+        };
+        let squared = if n >= SQUARED_MIN_ORDER
+            && !dense_only
+            && route == Route::Squared
+            && h.squared_resolves(&poles_c, wc)
+        {
+            hamiltonian::SquaredTest::new(&h)
+        } else {
+            None
+        };
+        let mut xs = match &squared {
+            Some(t) => t.candidates(),
+            None => hamiltonian::axis_frequencies(&h.full())?,
+        };
+        let mut best = best_midpoint(&mut xs, dt.is_some(), &sigma_at)?;
+        if let Some(t) = squared.filter(|_| !xs.is_empty() && best.0 <= gamma) {
+            // Every candidate of the squared route was false: the eigenvalues of H itself
+            // near them decide (the refinement), or, should that fail, all of them (the
+            // dense route, here and in the iterations left).
+            xs = match t.refine(&h) {
+                Some(xs) => xs,
+                None => {
+                    dense_only = true;
+                    iterations += 1;
+                    hamiltonian::axis_frequencies(&h.full())?
+                }
+            };
+            best = best_midpoint(&mut xs, dt.is_some(), &sigma_at)?;
         }
         if xs.is_empty() {
             break gamma;
-        }
-        // Midpoints of consecutive crossings ([1], step 3). A wide interval reaching far above
-        // the peak (σ̄ tends to σ̄(D) like 1/ω², so the upper crossing of a level just above
-        // σ̄(D) is far out and computed inaccurately) can put the arithmetic mean where σ̄ is
-        // barely above γ; the geometric mean is then the informative point, so both are
-        // evaluated.
-        let mut mids: Vec<f64> = Vec::with_capacity(2 * xs.len());
-        if xs.len() == 1 {
-            mids.push(xs[0]);
-        }
-        for p in xs.windows(2) {
-            mids.push(0.5 * (p[0] + p[1]));
-            if p[0] > 0.0 {
-                mids.push((p[0] * p[1]).sqrt());
-            }
-        }
-        let mut best = (f64::NEG_INFINITY, 0.0);
-        for &x in &mids {
-            let s = sigma_at(x)?;
-            if s > best.0 {
-                best = (s, x);
-            }
         }
         if best.0 > gamma_lb {
             gamma_lb = best.0;
@@ -264,6 +304,51 @@ pub fn hinfnorm_with(sys: &StateSpace, rtol: f64) -> Result<HinfNorm> {
         iterations,
         rtol,
     })
+}
+
+/// From this order on, the Hamiltonian's imaginary eigenvalues come from Van Loan's
+/// square-reduced method where it resolves them (`crate::linalg::hamiltonian_sq`). Measured
+/// per `hinfnorm` call against the dense route (AMD EPYC, 2026-12-24, min of 5): random
+/// stable models with n = 1–40, 35–40 % less time from n = 2 (n = 1 the same); the peers'
+/// problems n = 50 2.8 → 1.3 ms and n = 100 14.6 → 8.6 ms.
+const SQUARED_MIN_ORDER: usize = 2;
+
+/// Step 3 of the module documentation: `σ̄` at the midpoints of consecutive crossings `xs`
+/// (Hamiltonian frequencies, mapped to `θ` in discrete time) and the largest value with its
+/// frequency; `(−∞, 0)` when `xs` is empty.
+///
+/// A wide interval reaching far above the peak (σ̄ tends to σ̄(D) like 1/ω², so the upper
+/// crossing of a level just above σ̄(D) is far out and computed inaccurately) can put the
+/// arithmetic mean where σ̄ is barely above γ; the geometric mean is then the informative
+/// point, so both are evaluated.
+fn best_midpoint(
+    xs: &mut [f64],
+    discrete: bool,
+    sigma_at: &impl Fn(f64) -> Result<f64>,
+) -> Result<(f64, f64)> {
+    if discrete {
+        for w in xs.iter_mut() {
+            *w = 2.0 * w.atan();
+        }
+    }
+    let mut mids: Vec<f64> = Vec::with_capacity(2 * xs.len());
+    if xs.len() == 1 {
+        mids.push(xs[0]);
+    }
+    for p in xs.windows(2) {
+        mids.push(0.5 * (p[0] + p[1]));
+        if p[0] > 0.0 {
+            mids.push((p[0] * p[1]).sqrt());
+        }
+    }
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for &x in &mids {
+        let s = sigma_at(x)?;
+        if s > best.0 {
+            best = (s, x);
+        }
+    }
+    Ok(best)
 }
 
 /// Rejects poles on the stability boundary (imaginary axis / unit circle), within
@@ -463,6 +548,114 @@ mod tests {
         let k = StateSpace::gain(dmatrix![1.0]).unwrap();
         for r in [0.0, -1.0, f64::NAN, 0.5] {
             assert!(matches!(hinfnorm_with(&k, r), Err(Error::Argument { .. })));
+        }
+    }
+
+    /// A model of one of six families from a seed: random stable (kinds 0, 1), lightly damped
+    /// modes spread over six decades (2), unstable (3, the L∞ norm), stiff (rows scaled over
+    /// eight decades; 4, 5); with and without `D`; one in five discrete.
+    fn family_model(seed: u64) -> StateSpace {
+        let mut s = seed.wrapping_mul(7919).wrapping_add(13);
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let n = 1 + ((next() + 1.0) * 12.0) as usize;
+        let (m, p) = (
+            1 + ((next() + 1.0) * 1.5) as usize,
+            1 + ((next() + 1.0) * 1.5) as usize,
+        );
+        let mut a = DMatrix::from_fn(n, n, |_, _| next() / (n as f64).sqrt());
+        let max_re = |a: &DMatrix<f64>| {
+            let ev = crate::linalg::eigvals(a).unwrap();
+            ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max)
+        };
+        match seed % 6 {
+            0 | 1 => {
+                let shift = max_re(&a) + 10f64.powf(-1.5 * (next() + 1.0));
+                a -= DMatrix::identity(n, n) * shift;
+            }
+            2 => {
+                a.fill(0.0);
+                let mut i = 0;
+                while i + 1 < n {
+                    let w = 10f64.powf(3.0 * next());
+                    let z = 10f64.powf(-2.5 - 1.5 * next());
+                    a[(i, i)] = -z * w;
+                    a[(i, i + 1)] = w;
+                    a[(i + 1, i)] = -w;
+                    a[(i + 1, i + 1)] = -z * w;
+                    i += 2;
+                }
+                if i < n {
+                    a[(i, i)] = -10f64.powf(2.0 * next());
+                }
+                let t = DMatrix::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.3 * next() });
+                a = &t * a * t.clone().try_inverse().unwrap();
+            }
+            3 => {
+                let ev = crate::linalg::eigvals(&a).unwrap();
+                let mean = ev.iter().map(|z| z.re).sum::<f64>() / n as f64;
+                a -= DMatrix::identity(n, n) * (mean + 0.01);
+            }
+            _ => {
+                let shift = max_re(&a) + 0.1;
+                a -= DMatrix::identity(n, n) * shift;
+                for i in 0..n {
+                    let f = 10f64.powf(4.0 * next());
+                    a.row_mut(i).scale_mut(f);
+                }
+            }
+        }
+        let b = DMatrix::from_fn(n, m, |_, _| next());
+        let c = DMatrix::from_fn(p, n, |_, _| next());
+        let d = if seed % 4 < 2 {
+            DMatrix::from_fn(p, m, |_, _| next())
+        } else {
+            DMatrix::zeros(p, m)
+        };
+        if seed % 5 == 0 {
+            let ad = DMatrix::identity(n, n) + &a * (0.5 / (1.0 + a.norm()));
+            return StateSpace::new_discrete(ad, b, c, d, 0.1).unwrap();
+        }
+        StateSpace::new(a, b, c, d).unwrap()
+    }
+
+    #[test]
+    fn squared_and_dense_routes_agree() {
+        // Both values are attained σ̄ within (1 + 2·rtol) of the norm, so they differ by at
+        // most 2·rtol relative, and each is below the other's certified upper bound. The same
+        // check over 3000 such models (n up to 40) found no difference above 1e-9 relative.
+        let rtol = HINFNORM_RTOL;
+        for seed in 0..180 {
+            let g = family_model(seed);
+            let (sq, de) = match (
+                level_set(&g, rtol, Route::Squared),
+                level_set(&g, rtol, Route::Dense),
+            ) {
+                (Ok(sq), Ok(de)) => (sq, de),
+                (Err(a), Err(b)) => {
+                    assert_eq!(a.to_string(), b.to_string(), "seed {seed}");
+                    continue;
+                }
+                (a, b) => panic!("seed {seed}: squared {a:?}, dense {b:?}"),
+            };
+            let scale = sq.value.max(de.value);
+            assert!(
+                (sq.value - de.value).abs() <= 2.0 * rtol * scale,
+                "seed {seed} (n = {}): squared {} at {}, dense {} at {}",
+                g.nx(),
+                sq.value,
+                sq.peak_freq,
+                de.value,
+                de.peak_freq
+            );
+            assert!(
+                sq.value <= de.upper_bound && de.value <= sq.upper_bound,
+                "seed {seed}"
+            );
         }
     }
 

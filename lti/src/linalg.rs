@@ -11,8 +11,14 @@ use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+pub(crate) use hamiltonian_sq::hamiltonian_eigvals_squared;
+pub(crate) use hessenberg::hessenberg_reduce_into;
+pub(crate) use inverse_iteration::eigvals_near;
+
+mod hamiltonian_sq;
 mod hessenberg;
 mod hqr;
+mod inverse_iteration;
 mod multishift;
 
 /// Eigenvalues of a real square matrix (unordered), by Householder reduction to Hessenberg
@@ -64,6 +70,25 @@ pub fn eigvals(a: &DMatrix<f64>) -> Result<Vec<Complex64>> {
         iterations: 30 * n.max(10),
     })?;
     Ok(ev.into_iter().map(|z| Complex64::new(z.re, z.im)).collect())
+}
+
+/// Eigenvalues of an upper Hessenberg matrix (entries below the subdiagonal are ignored):
+/// [`eigvals`] without the reduction, for callers that already hold `H`.
+pub(crate) fn eigvals_hessenberg(h: &DMatrix<f64>) -> Result<Vec<Complex64>> {
+    let n = h.nrows();
+    let mut t = h.clone();
+    if let Ok((wr, wi)) = hqr::lahqr(t.as_mut_slice(), n, false, None) {
+        if wr.iter().chain(&wi).all(|x| x.is_finite()) {
+            return Ok(wr
+                .into_iter()
+                .zip(wi)
+                .map(|(re, im)| Complex64::new(re, im))
+                .collect());
+        }
+    }
+    eigvals(&DMatrix::from_fn(n, n, |i, j| {
+        if i > j + 1 { 0.0 } else { h[(i, j)] }
+    }))
 }
 
 /// Copies a nalgebra matrix into a faer matrix.

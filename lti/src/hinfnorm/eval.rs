@@ -1,6 +1,6 @@
 //! Evaluation of `σ̄(G(s))` at many points after one Hessenberg reduction.
 //!
-//! `A = Q H Qᵀ` (Householder, nalgebra), so `G(s) = (C Q)(sI − H)⁻¹(Qᵀ B) + D`; each point then
+//! `A = Q H Qᵀ` (Householder, `crate::linalg`'s blocked reduction), so `G(s) = (C Q)(sI − H)⁻¹(Qᵀ B) + D`; each point then
 //! costs one Gaussian elimination of the Hessenberg matrix `sI − H` with adjacent-row pivoting,
 //! O(n²) per right-hand side (Laub 1981, the method of SLICOT TB05AD).
 //!
@@ -25,18 +25,28 @@ pub(super) struct HessenbergEval {
 impl HessenbergEval {
     pub(super) fn new(sys: &StateSpace) -> Self {
         let (a, b, c, d) = sys.matrices();
-        let (q, h) = if a.nrows() == 0 {
-            (DMatrix::zeros(0, 0), DMatrix::zeros(0, 0))
+        let (n, m) = (a.nrows(), b.ncols());
+        // [Bᵀ; C]·Q gives Bᵀ Q = (Qᵀ B)ᵀ and C Q without forming Q.
+        let mut z = DMatrix::zeros(m + c.nrows(), n);
+        z.rows_mut(0, m).copy_from(&b.transpose());
+        z.rows_mut(m, c.nrows()).copy_from(c);
+        let h = if n == 0 {
+            DMatrix::zeros(0, 0)
         } else {
-            a.clone().hessenberg().unpack()
+            crate::linalg::hessenberg_reduce_into(a, &mut z)
         };
         HessenbergEval {
-            qb: q.transpose() * b,
-            cq: c * &q,
+            qb: z.rows(0, m).transpose(),
+            cq: z.rows(m, c.nrows()).into_owned(),
             h,
             d: d.clone(),
             dt: sys.time().dt(),
         }
+    }
+
+    /// The poles: the eigenvalues of the Hessenberg `H` (no second reduction).
+    pub(super) fn poles(&self) -> Result<Vec<Complex64>> {
+        crate::linalg::eigvals_hessenberg(&self.h)
     }
 
     /// `G(s)` at the complex point `s` (for a discrete model, `s` is `z`).
