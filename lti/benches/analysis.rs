@@ -1,6 +1,8 @@
-//! `hinfnorm` and `zeros` for random stable systems with m = p = 2 and D ≠ 0, the sizes of
-//! `shared/peers/TIMINGS.md` (SLICOT AB13DD: 0.16 / 1.35 / 23.6 / 138 ms and AB08ND + eigvals:
-//! 0.09 / 0.61 / 2.8 / 24.4 ms at n = 10 / 50 / 100 / 200, through slycot).
+//! `hinfnorm` and `zeros` for random stable systems with m = p = 2 and D ≠ 0 at n = 10, 50,
+//! 100, 200, 400, the sizes of issue #3 (`shared/peers/TIMINGS.md` has SLICOT AB13DD:
+//! 0.16 / 1.35 / 23.6 / 138 ms and AB08ND + eigvals: 0.09 / 0.61 / 2.8 / 24.4 ms at
+//! n = 10 / 50 / 100 / 200, through slycot; ratios measured in one run come from
+//! `cargo xtask peers`).
 //!
 //! `cargo bench -p robctl-lti --bench analysis -- --warm-up-time 1 --measurement-time 2`
 #![allow(clippy::unwrap_used)] // Bench code.
@@ -35,7 +37,7 @@ fn random_stable(n: usize, seed: u64) -> StateSpace {
 fn bench(c: &mut Criterion<CpuTime>) {
     let mut group = c.benchmark_group("hinfnorm");
     group.sample_size(10);
-    for n in [10, 50, 100, 200] {
+    for n in [10, 50, 100, 200, 400] {
         let g = random_stable(n, 1000 + n as u64);
         group.bench_with_input(BenchmarkId::from_parameter(n), &g, |bch, g| {
             bch.iter(|| robctl_lti::hinfnorm(g).unwrap())
@@ -44,7 +46,7 @@ fn bench(c: &mut Criterion<CpuTime>) {
     group.finish();
     let mut group = c.benchmark_group("zeros");
     group.sample_size(10);
-    for n in [10, 50, 100, 200] {
+    for n in [10, 50, 100, 200, 400] {
         let g = random_stable(n, 2000 + n as u64);
         group.bench_with_input(BenchmarkId::from_parameter(n), &g, |bch, g| {
             bch.iter(|| robctl_lti::zeros(g).unwrap())

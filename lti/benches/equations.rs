@@ -1,4 +1,4 @@
-//! Benchmarks of the matrix-equation kernels at n = 10, 50, 100, 200 (and 400 for schur, lyap; m = 2), on random
+//! Benchmarks of the matrix-equation kernels at n = 10, 50, 100, 200, 400 (m = 2), on random
 //! stable (lyap, dlyap) and generic (care, dare) problems, as in `shared/peers/TIMINGS.md`.
 //!
 //! Run briefly: `cargo bench -p robctl-lti --bench equations -- --warm-up-time 1 --measurement-time 2`.
@@ -28,12 +28,12 @@ fn stable(n: usize, seed: u64) -> DMatrix<f64> {
     r - DMatrix::identity(n, n) * 2.5
 }
 
-const SIZES: [usize; 4] = [10, 50, 100, 200];
+const SIZES: [usize; 5] = [10, 50, 100, 200, 400];
 
 fn bench(c: &mut Criterion<CpuTime>) {
     let mut g = c.benchmark_group("schur");
     g.sample_size(10);
-    for &n in &[10, 50, 100, 200, 400] {
+    for &n in &SIZES {
         let a = random(n, n, 1);
         g.bench_with_input(BenchmarkId::from_parameter(n), &a, |bch, a| {
             bch.iter(|| RealSchur::new(black_box(a)).unwrap())
@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion<CpuTime>) {
     g.finish();
     let mut g = c.benchmark_group("lyap");
     g.sample_size(10);
-    for &n in &[10, 50, 100, 200, 400] {
+    for &n in &SIZES {
         let a = stable(n, 2);
         let q = DMatrix::identity(n, n);
         g.bench_with_input(BenchmarkId::from_parameter(n), &(a, q), |bch, (a, q)| {
@@ -51,6 +51,7 @@ fn bench(c: &mut Criterion<CpuTime>) {
     }
     g.finish();
     let mut g = c.benchmark_group("dlyap");
+    g.sample_size(10);
     for &n in &SIZES {
         let a = random(n, n, 3) * (0.9 / (n as f64).sqrt() / 2.0);
         let q = DMatrix::identity(n, n);
