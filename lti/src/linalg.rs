@@ -56,14 +56,8 @@ pub fn eigvals(a: &DMatrix<f64>) -> Result<Vec<Complex64>> {
         return Ok(Vec::new());
     }
     let (mut h, _) = hessenberg::hessenberg_reduce(a, false);
-    if let Ok((wr, wi)) = hqr::lahqr(h.as_mut_slice(), n, false, None) {
-        if wr.iter().chain(&wi).all(|x| x.is_finite()) {
-            return Ok(wr
-                .into_iter()
-                .zip(wi)
-                .map(|(re, im)| Complex64::new(re, im))
-                .collect());
-        }
+    if let Some(ev) = hessenberg_qr(&mut h) {
+        return Ok(ev);
     }
     let ev = to_faer(a).eigenvalues().map_err(|_| Error::NoConvergence {
         routine: "eigvals (Francis QR, then faer's multishift QR)".into(),
@@ -76,19 +70,25 @@ pub fn eigvals(a: &DMatrix<f64>) -> Result<Vec<Complex64>> {
 /// [`eigvals`] without the reduction, for callers that already hold `H`.
 pub(crate) fn eigvals_hessenberg(h: &DMatrix<f64>) -> Result<Vec<Complex64>> {
     let n = h.nrows();
-    let mut t = h.clone();
-    if let Ok((wr, wi)) = hqr::lahqr(t.as_mut_slice(), n, false, None) {
-        if wr.iter().chain(&wi).all(|x| x.is_finite()) {
-            return Ok(wr
-                .into_iter()
-                .zip(wi)
-                .map(|(re, im)| Complex64::new(re, im))
-                .collect());
-        }
+    if let Some(ev) = hessenberg_qr(&mut h.clone()) {
+        return Ok(ev);
     }
     eigvals(&DMatrix::from_fn(n, n, |i, j| {
         if i > j + 1 { 0.0 } else { h[(i, j)] }
     }))
+}
+
+/// The eigenvalues of the upper Hessenberg `h` by our Francis QR ([`hqr::lahqr`], eigenvalues
+/// only; `h` is overwritten); `None` when it does not converge or gives a non-finite value.
+fn hessenberg_qr(h: &mut DMatrix<f64>) -> Option<Vec<Complex64>> {
+    let n = h.nrows();
+    let (wr, wi) = hqr::lahqr(h.as_mut_slice(), n, false, None).ok()?;
+    wr.iter().chain(&wi).all(|x| x.is_finite()).then(|| {
+        wr.into_iter()
+            .zip(wi)
+            .map(|(re, im)| Complex64::new(re, im))
+            .collect()
+    })
 }
 
 /// Copies a nalgebra matrix into a faer matrix.

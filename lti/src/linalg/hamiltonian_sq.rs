@@ -46,15 +46,7 @@ pub(crate) fn hamiltonian_eigvals_squared(
         return None;
     }
     pvl(&mut n1, &mut n2, &mut n3);
-    let (wr, wi) = super::hqr::lahqr(n1.as_mut_slice(), n, false, None).ok()?;
-    let mu: Vec<Complex64> = wr
-        .into_iter()
-        .zip(wi)
-        .map(|(re, im)| Complex64::new(re, im))
-        .collect();
-    mu.iter()
-        .all(|z| z.re.is_finite() && z.im.is_finite())
-        .then_some(mu)
+    super::hessenberg_qr(&mut n1)
 }
 
 /// The blocks of `H²`: `N₁ = F² + GK`, `N₂ = FG − (FG)ᵀ`, `N₃ = KF − (KF)ᵀ` (for symmetric
@@ -90,10 +82,7 @@ fn pvl(n1: &mut DMatrix<f64>, n2: &mut DMatrix<f64>, n3: &mut DMatrix<f64>) {
         if len >= 2 {
             v[..len].copy_from_slice(&n3.as_slice()[j + k * n..n * (k + 1)]);
             if let Some((tau, beta)) = householder(&mut v[..len]) {
-                let v = &v[..len];
-                apply_general(n1, k, j, v, tau, &mut w);
-                apply_skew(n2, 0, j, v, tau, &mut w);
-                apply_skew(n3, k, j, v, tau, &mut w);
+                reflect((n1, n2, n3), k, (j, k), &v[..len], tau, &mut w);
                 for i in j..n {
                     let x = if i == j { beta } else { 0.0 };
                     n3[(i, k)] = x;
@@ -115,10 +104,7 @@ fn pvl(n1: &mut DMatrix<f64>, n2: &mut DMatrix<f64>, n3: &mut DMatrix<f64>) {
         if len >= 2 {
             v[..len].copy_from_slice(&n1.as_slice()[j + k * n..n * (k + 1)]);
             if let Some((tau, beta)) = householder(&mut v[..len]) {
-                let v = &v[..len];
-                apply_general(n1, k, j, v, tau, &mut w);
-                apply_skew(n2, 0, j, v, tau, &mut w);
-                apply_skew(n3, j, j, v, tau, &mut w);
+                reflect((n1, n2, n3), k, (j, j), &v[..len], tau, &mut w);
                 n1[(j, k)] = beta;
                 for i in j + 1..n {
                     n1[(i, k)] = 0.0;
@@ -128,6 +114,21 @@ fn pvl(n1: &mut DMatrix<f64>, n2: &mut DMatrix<f64>, n3: &mut DMatrix<f64>) {
     }
     // What the reduction leaves below the subdiagonal is exactly zero already; N₁ is returned
     // as the Hessenberg matrix W.
+}
+
+/// The similarity by `diag(P, P)`, `P = I − τ v vᵀ` acting on `j..n`, on the three blocks at
+/// step `k`; `N₃`'s rows and columns before `lo3` are zero.
+fn reflect(
+    (n1, n2, n3): (&mut DMatrix<f64>, &mut DMatrix<f64>, &mut DMatrix<f64>),
+    k: usize,
+    (j, lo3): (usize, usize),
+    v: &[f64],
+    tau: f64,
+    w: &mut [f64],
+) {
+    apply_general(n1, k, j, v, tau, w);
+    apply_skew(n2, 0, j, v, tau, w);
+    apply_skew(n3, lo3, j, v, tau, w);
 }
 
 /// Householder reflector (LAPACK `dlarfg`): on return `x[0] = 1`, `x[1..]` the essential part
