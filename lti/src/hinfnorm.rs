@@ -68,7 +68,8 @@ pub struct HinfNorm {
     /// had no verified imaginary-axis eigenvalue (equals `value` for a static gain, and for
     /// `G ≡ 0`, which is proved by `G` vanishing at `n` extra points).
     pub upper_bound: f64,
-    /// Number of Hamiltonian eigenvalue problems solved.
+    /// Number of Hamiltonian eigenvalue problems solved (a refinement of a few eigenvalues
+    /// by inverse iteration, see the module documentation, is not counted).
     pub iterations: usize,
     /// The relative tolerance used.
     pub rtol: f64,
