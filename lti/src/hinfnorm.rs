@@ -308,10 +308,12 @@ fn level_set(sys: &StateSpace, rtol: f64, route: Route) -> Result<HinfNorm> {
 }
 
 /// From this order on, the Hamiltonian's imaginary eigenvalues come from Van Loan's
-/// square-reduced method where it resolves them (`crate::linalg::hamiltonian_sq`). Measured
-/// per `hinfnorm` call against the dense route (AMD EPYC, 2026-12-24, min of 5): random
-/// stable models with n = 1–40, 35–40 % less time from n = 2 (n = 1 the same); the peers'
-/// problems n = 50 2.8 → 1.3 ms and n = 100 14.6 → 8.6 ms.
+/// square-reduced method where it resolves them (`crate::linalg::hamiltonian_sq`); at n = 1
+/// the dense problem is 2×2 and there is nothing to gain. Measured per `hinfnorm` call
+/// against the dense route (AMD EPYC, 2026-12-24, 600 models with n = 1–40, five calls each):
+/// 0.6× the time on random stable and unstable models, 1.04–1.06× on stiff and wide-band ones
+/// (the squared attempt before the fallback); the peers' problems n = 50 2.5 → 1.4 ms and
+/// n = 100 14.2 → 8.6 ms.
 const SQUARED_MIN_ORDER: usize = 2;
 
 /// Step 3 of the module documentation: `σ̄` at the midpoints of consecutive crossings `xs`
