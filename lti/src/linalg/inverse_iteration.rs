@@ -1,6 +1,6 @@
 //! The eigenvalues nearest a complex shift, by shifted inverse subspace iteration.
 //!
-//! Orthogonal iteration on `(A − σI)⁻¹` (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+//! Orthogonal iteration on `(A − σI)⁻¹` (Golub & Van Loan, *Matrix Computations*, 4th ed. 2013,
 //! §7.3.2 and §8.2.4), one complex LU factorization reused by every step, and the
 //! Rayleigh–Ritz values of the converged basis. Used where the squared Hamiltonian of
 //! `hinfnorm` cannot resolve a cluster of eigenvalues (`hamiltonian_sq`).
