@@ -49,6 +49,7 @@ pub struct MuUpper {
     pub g: Option<DMatrix<Complex64>>,
 }
 
+mod gevp;
 pub(crate) mod hermitian;
 mod mixed;
 

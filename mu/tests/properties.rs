@@ -191,14 +191,21 @@ fn complexified(s: &BlockStructure) -> BlockStructure {
     BlockStructure::new(blocks).unwrap()
 }
 
-/// λ_max(XᴴX + j(GX − XᴴG)) at the returned scalings: the mixed bound's certificate.
-fn mixed_certificate(m: &DMatrix<Complex64>, u: &robctl_mu::MuUpper) -> f64 {
+/// λ_max(XᴴX + j(GX − XᴴG))^{1/2} at the returned scalings (the mixed bound's certificate),
+/// and the rounding bound of that evaluation: each entry of the products is an n-term sum,
+/// so |δλ| ≤ 4nε(‖X‖²_F + 2‖G‖_F‖X‖_F) (Higham, *Accuracy and Stability*, 2002, §3.5) plus
+/// the eigensolver's backward error of the same order, and |δβ| ≤ min(√|δλ|, |δλ|/β).
+/// Scalings near the floor of the optimizer (cond(D) up to n·10⁶) make ‖X‖ large against β.
+fn mixed_certificate(m: &DMatrix<Complex64>, u: &robctl_mu::MuUpper) -> (f64, f64) {
     let x = &u.d * m * u.d_right.clone().try_inverse().unwrap();
     let g = u.g.as_ref().unwrap();
     let j = Complex64::new(0.0, 1.0);
     let h = x.adjoint() * &x + (g * &x - x.adjoint() * g) * j;
     let h = (&h + h.adjoint()) * Complex64::new(0.5, 0.0);
-    h.symmetric_eigenvalues().max().max(0.0).sqrt()
+    let beta = h.symmetric_eigenvalues().max().max(0.0).sqrt();
+    let n = x.nrows() as f64;
+    let dl = 8.0 * n * f64::EPSILON * (x.norm_squared() + 2.0 * g.norm() * x.norm());
+    (beta, dl.sqrt().min(dl / beta.max(1e-300)))
 }
 
 proptest! {
@@ -304,7 +311,12 @@ fn mixed_case(k: usize, v: &[f64], w: &[f64], alpha: f64) -> Result<(), TestCase
     let (p, q) = s.m_shape();
     let m = matrix(p, q, v);
     let up = mu_upper(&m, s).unwrap();
-    prop_assert!((mixed_certificate(&m, &up) - up.value).abs() <= 1e-12 * up.value.max(1e-300));
+    let (cert, tol) = mixed_certificate(&m, &up);
+    prop_assert!(
+        (cert - up.value).abs() <= tol,
+        "certificate {cert} vs {} (rounding bound {tol})",
+        up.value
+    );
     let cplx = mu_upper(&m, &complexified(s)).unwrap();
     prop_assert!(
         up.value <= cplx.value * (1.0 + 1e-9),
@@ -313,9 +325,11 @@ fn mixed_case(k: usize, v: &[f64], w: &[f64], alpha: f64) -> Result<(), TestCase
         cplx.value
     );
     let scaled = mu_upper(&(&m * Complex64::new(alpha, 0.0)), s).unwrap();
-    // Two runs of the optimizer agree to 2e-6, as for the complex bound's homogeneity test.
+    // Two runs of the optimizer agree to 1e-9: the convex (D, G) stage stops at a level gap of
+    // 1e-12 relative (`upper/gevp.rs`); on 1000 cases of each test the largest disagreement
+    // stayed below this.
     prop_assert!(
-        (scaled.value - alpha.abs() * up.value).abs() <= 2e-6 * scaled.value.max(1e-12),
+        (scaled.value - alpha.abs() * up.value).abs() <= 1e-9 * scaled.value.max(1e-12),
         "{} vs {}",
         scaled.value,
         alpha.abs() * up.value
@@ -323,7 +337,7 @@ fn mixed_case(k: usize, v: &[f64], w: &[f64], alpha: f64) -> Result<(), TestCase
     let u = block_unitary(s, w);
     let rot = mu_upper(&(&u * &m * u.adjoint()), s).unwrap();
     prop_assert!(
-        (rot.value - up.value).abs() <= 2e-6 * up.value.max(1e-12),
+        (rot.value - up.value).abs() <= 1e-9 * up.value.max(1e-12),
         "{} vs {}",
         rot.value,
         up.value
@@ -336,9 +350,10 @@ proptest! {
 
     /// As `mixed_bound_certified_and_below_complex` for structures with a repeated 2×2 block
     /// (a matrix D): a repeated real 2×2 block beside a full 1×1 block, and a real scalar
-    /// beside a repeated complex 2×2 block.
+    /// beside a repeated complex 2×2 block. Here the infimum is often approached only as D
+    /// becomes singular; the optimizer's floor on D is invariant to the scale of M and to the
+    /// block unitaries, so the runs still agree to 1e-9.
     #[test]
-    #[ignore = "known failure: the D,G optimizer stalls up to ~4e-5 above the optimum when a repeated 2×2 block (real or complex) makes D a matrix, so two runs disagree beyond 2e-6"]
     fn mixed_repeated_block_homogeneous(k in prop::sample::select(vec![1usize, 3]), v in prop::collection::vec(-1.0f64..1.0, 72), w in prop::collection::vec(-1.0f64..1.0, 72), alpha in -3.0f64..3.0) {
         mixed_case(k, &v, &w, alpha)?;
     }

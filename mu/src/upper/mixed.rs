@@ -23,9 +23,11 @@
 //! F_t = (1/t) log Σⱼ exp(t λⱼ/λ_ref) of H's eigenvalues (λ_ref the current λ_max, refreshed
 //! each stage; F_t − ln(n)/t ≤ λ_max/λ_ref ≤ F_t), with t up to 1e11, BFGS at each t from
 //! the best point seen, Ĝ scaled by the starting σ̄ so the iteration is invariant to the scale
-//! of M. Accuracy as measured: 1e-10 relative on SLICOT's AB13MD example; with a repeated
-//! 2×2 block (real or complex: a matrix D) on random 3×3 matrices, BFGS stalls at large t
-//! leave up to ~4e-5 relative above the optimum (the value stays a valid, certified bound).
+//! of M. Accuracy of this stage as measured: 1e-10 relative on SLICOT's AB13MD example; with
+//! a repeated 2×2 block (real or complex: a matrix D) on random 3×3 matrices, BFGS stalls at
+//! large t leave up to ~4e-5 relative above the optimum, because λ_max is not quasiconvex in
+//! these coordinates. So its result starts the convex (D, G) form (`gevp.rs`, method of
+//! centers), and the better of the two certified values is returned.
 //! Derivatives from the eigenvectors vⱼ of H: with
 //! u = Xv, p = u − jĜv, r = Xᴴp, for X → X + ZX − XZ (D̃ → (I + Z)D̃):
 //! dλ = 2 Re(pᴴZu − rᴴZv); for Ĝ → Ĝ + dG: dλ = tr(dG · j(u vᴴ − v uᴴ)).
@@ -34,7 +36,7 @@
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use num_complex::Complex64;
 
-use super::{MuUpper, Scaling, hermitian_sqrt, is_mat, normalize, osborne, tri_grad};
+use super::{MuUpper, Scaling, gevp, hermitian_sqrt, is_mat, normalize, osborne, tri_grad};
 use crate::structure::{Block, BlockStructure};
 use crate::{Error, Result};
 
@@ -327,7 +329,50 @@ pub(super) fn mixed_upper(m: &DMatrix<Complex64>, s: &BlockStructure) -> Result<
         bfgs(s, m, best.1.clone(), nd, gs, t, lref, iters, &mut best);
         t *= 8.0;
     }
-    finish_mixed(m, s, &best.1, nd, gs)
+    let u = finish_mixed(m, s, &best.1, nd, gs)?;
+    Ok(polish(m, s, u))
+}
+
+/// The convex (D, G) form started from `u` (`gevp.rs`); the better of the two certified
+/// values is returned.
+fn polish(m: &DMatrix<Complex64>, s: &BlockStructure, u: MuUpper) -> MuUpper {
+    let Some(g0) = u.g.as_ref() else {
+        return u;
+    };
+    if u.value == 0.0 {
+        return u;
+    }
+    // From X = P M P⁻¹ and Ĝ back to (D, G) = (P², P Ĝ P).
+    let d0 = &u.d * &u.d;
+    let g0 = &u.d * g0 * &u.d;
+    let Some((d, g, _)) = gevp::minimize(m, s, &d0, &g0) else {
+        return u;
+    };
+    let Some((p, gh)) = gevp::scalings(s, &d, &g) else {
+        return u;
+    };
+    match certify(m, p, gh) {
+        Some(v) if v.value < u.value => v,
+        _ => u,
+    }
+}
+
+/// The bound evaluated directly at the scalings P (normalized) and Ĝ.
+fn certify(
+    m: &DMatrix<Complex64>,
+    p: DMatrix<Complex64>,
+    g: DMatrix<Complex64>,
+) -> Option<MuUpper> {
+    let (dl, dr) = normalize(p.clone(), p);
+    let x = &dl * m * dr.clone().try_inverse()?;
+    let ev = h_of(&x, &g).symmetric_eigenvalues();
+    let lmax = ev.max();
+    (lmax.is_finite() && ev.iter().all(|l| l.is_finite())).then(|| MuUpper {
+        value: lmax.max(0.0).sqrt(),
+        d: dl,
+        d_right: dr,
+        g: Some(g),
+    })
 }
 
 /// D (Hermitian PD blocks, normalized), Ĝ in the matching coordinates, and the value
