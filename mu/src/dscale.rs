@@ -38,6 +38,8 @@ pub struct DScaleOptions {
     pub weight_power: f64,
     /// Reweighted refits per order towards the minimax goal (default 4; module docs).
     pub refits: usize,
+    /// [`MagFitOptions::vector_fitting_start`] of the fits (default true).
+    pub vector_fitting_start: bool,
 }
 
 impl Default for DScaleOptions {
@@ -47,6 +49,7 @@ impl Default for DScaleOptions {
             rel_tol: 0.01,
             weight_power: 2.0,
             refits: 4,
+            vector_fitting_start: true,
         }
     }
 }
@@ -261,7 +264,7 @@ fn check_fits(structure: &BlockStructure, fits: &[StateSpace]) -> Result<()> {
 
 /// A stable, minimum-phase fit of order `q` to `mag` (weighted log-magnitude least squares);
 /// order 0 is the weighted geometric mean.
-fn fit_one(w: &[f64], mag: &[f64], weights: &[f64], q: usize) -> Result<StateSpace> {
+fn fit_one(w: &[f64], mag: &[f64], weights: &[f64], q: usize, vf: bool) -> Result<StateSpace> {
     if q == 0 {
         let (s, sw) = mag
             .iter()
@@ -273,6 +276,7 @@ fn fit_one(w: &[f64], mag: &[f64], weights: &[f64], q: usize) -> Result<StateSpa
     let mut opt = MagFitOptions::new(q);
     opt.mode = MagFitMode::Fit;
     opt.weights = Some(weights.to_vec());
+    opt.vector_fitting_start = vf;
     Ok(fit_magnitude(w, mag, &opt)?.sys)
 }
 
@@ -364,7 +368,7 @@ pub fn fit_dscales(
                     fits.push(one.clone());
                     continue;
                 }
-                match fit_one(w, mag, &wq, q) {
+                match fit_one(w, mag, &wq, q, opts.vector_fitting_start) {
                     Ok(f) => fits.push(f),
                     // A failed fit of one order (too few points, no convergence) is not
                     // fatal: the other orders are still tried.

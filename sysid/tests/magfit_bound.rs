@@ -74,8 +74,10 @@ fn random_weight(n: usize, rng: &mut ChaCha8Rng) -> impl Fn(f64) -> f64 + use<> 
 /// Exact data of known weights, orders 2–12, three per order, on 0.01–100 rad/s: the
 /// log-magnitude fit of the true order must reach them. A global minimum is exact; the
 /// tolerance 0.1 dB accepts a local minimum only where it is indistinguishable in the plot.
+/// (With the build-up start alone, 3 of the 33 stopped in local minima of 0.56, 0.29 and
+/// 0.14 dB; with the vector-fitting start as well, 31 are exact to 1e-13 dB and the other
+/// two end at 0.033 and 0.0012 dB, measured 2026-12-24.)
 #[test]
-#[ignore = "known failure: the least-squares fit stops in a local minimum in 3 of 33 cases (order 8: 0.56 dB, order 9: 0.29 dB, order 11: 0.14 dB; the same with the fit before the minimax work)"]
 fn known_weights_of_orders_2_to_12_are_recovered() {
     let w = log_grid(0.01, 100.0, 300);
     let mut rng = ChaCha8Rng::seed_from_u64(6);

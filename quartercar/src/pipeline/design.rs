@@ -486,6 +486,12 @@ pub fn design_from_models(
     let grid = mu_grid();
     let mut mo = MusynOptions::new(grid.clone());
     mo.gamma_backoff = opts.gamma_backoff;
+    // The D-scales are fitted by the build-up start alone, as this design was validated. With
+    // the vector-fitting start as well (2026-12-24, 34 + 16 seed triples), the fits were
+    // closer and D-K's controllers more aggressive: V4, V9 and V10 gained, but seed 181
+    // saturated 1.14 % of the samples on the rig (V11 allows 1 %; predicted 0.33 %, its road
+    // rough enough to fail I12 as well) and seed 12345 0.91 %.
+    mo.dscale.vector_fitting_start = false;
 
     let dk = musyn(&plant, &s, &mo)?;
 

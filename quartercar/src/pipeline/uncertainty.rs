@@ -250,6 +250,10 @@ pub fn output_uncertainty(id: &Identified) -> Result<UncertaintyWeights> {
         let mut opt = MagFitOptions::new(ORDERS[i]);
         opt.mode = MagFitMode::Penalized { penalty: PENALTY };
         opt.min_damping = MIN_DAMPING;
+        // The build-up start alone, as the weights were validated (the vector-fitting start
+        // changed them by less than 1e-8 dB on 34 seed triples; it is off so that the design
+        // downstream stays exactly the validated one).
+        opt.vector_fitting_start = false;
         // The envelope can touch 0 only for a perfect model; floor it far below any weight.
         let m: Vec<f64> = e.iter().map(|&x| x.max(1e-6)).collect();
         let (wf, mf) = with_grid_points(&w, &m, &super::mu_grid());
