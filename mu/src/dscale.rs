@@ -38,7 +38,11 @@ pub struct DScaleOptions {
     pub weight_power: f64,
     /// Reweighted refits per order towards the minimax goal (default 4; module docs).
     pub refits: usize,
-    /// [`MagFitOptions::vector_fitting_start`] of the fits (default true).
+    /// [`MagFitOptions::vector_fitting_start`] of the fits (default false). The scalings are
+    /// smooth and of low order, where the build-up start rarely stops short; with the second
+    /// start, D-K on Skogestad's distillation column from D = I ended at peak μ 1.0131 after
+    /// 10 iterations instead of 1.0119, and the quarter car's designs became more aggressive
+    /// (measured 2026-12-24). D-K's path depends on every fit, so the default keeps it.
     pub vector_fitting_start: bool,
 }
 
@@ -49,7 +53,7 @@ impl Default for DScaleOptions {
             rel_tol: 0.01,
             weight_power: 2.0,
             refits: 4,
-            vector_fitting_start: true,
+            vector_fitting_start: false,
         }
     }
 }

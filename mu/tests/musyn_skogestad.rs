@@ -76,7 +76,7 @@ fn problem() -> (GeneralizedPlant, BlockStructure, MusynOptions) {
 /// Whether our D-K, started from D = I with the default options, finds robust performance on
 /// its own, which the book's D-K did not (it needed the hand-refined scaling (8.144)).
 #[test]
-#[ignore = "known failure (issue #7): D-K from D = I plateaus at peak μ 1.0122 after 10 iterations (1.0066 after 20); the optimum is ≤ 0.9734 (test below); run with --ignored"]
+#[ignore = "known failure (issue #7): D-K from D = I plateaus at peak μ 1.0119 after 10 iterations (allowed 20, it stops at 13 with 1.0093); the optimum is ≤ 0.9734 (test below); run with --ignored"]
 fn skogestad_distillation_dk_alone_reaches_robust_performance() {
     let (p, s, o) = problem();
     let r = musyn(&p, &s, &o).unwrap();
@@ -126,7 +126,7 @@ fn skogestad_distillation_dk_alone_reaches_robust_performance() {
 /// What does hold: never worse than D = I, the returned iterate is the best one, μ of each
 /// iterate is bounded by its K-step's γ (a scaled H∞ norm bounds μ), and with its default
 /// budget of 10 iterations our D-K ends at least as low as the book's three (1.0189).
-/// Measured: 1.1796, 1.0374, 1.0334, 1.0283, … 1.0122, slower per iteration than the book's
+/// Measured: 1.1796, 1.0374, 1.0334, 1.0283, … 1.0119, slower per iteration than the book's
 /// (1.0238 after its first D-step) but lower at the end.
 #[test]
 fn skogestad_distillation_dk_is_monotone_in_its_best() {
