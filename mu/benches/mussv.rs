@@ -67,6 +67,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("mu_lower 6x6, real 1 + real 1 + full 1 + full 3", |b| {
         b.iter(|| mu_lower(&m, &x, 2).unwrap())
     });
+    c.bench_function("mu_upper 6x6, real 1 + real 1 + full 1 + full 3", |b| {
+        b.iter(|| mu_upper(&m, &x).unwrap())
+    });
+    // A matrix D with G: the repeated real 2×2 block (the D,G bound's convex stage matters).
+    let y = BlockStructure::from_blk(&[[-2, 0], [1, 1], [3, 3]]).unwrap();
+    c.bench_function("mu_upper 6x6, real 2 + full 1 + full 3", |b| {
+        b.iter(|| mu_upper(&m, &y).unwrap())
+    });
 }
 
 fn bench_sweep(c: &mut Criterion) {
