@@ -155,8 +155,11 @@ fn moderately_scattered_envelope_within_3db_at_order_12() {
 /// KNOWN GAP: with σ = 0.5 the hard bound exceeds the envelope by 5.2 dB next to a single-bin
 /// step of −10.7 dB at 15.4 Hz, and raising the order does not help (measured 2026-12-20:
 /// 5.17, 5.18, 5.17, 5.17, 5.16, 4.86 dB at orders 12, 14, 16, 18, 20, 24). Following such a
-/// step from above takes a pole pair of damping ≈ 0.01 placed at the step; the minimax
-/// iteration, started from the least-squares fit, does not find it.
+/// step from above takes a pole pair of damping ≈ 0.01 placed at the step. From the second
+/// (vector-fitting) start the minimax fit is a different one with the same excess, 5.2 dB,
+/// reached at four cliffs of the running maximum at once (5.09, 5.19, 5.19, 5.20 dB at 2.2,
+/// 14.9, 30.3 and 40.0 Hz; single-bin steps of 5–8 dB, measured 2026-12-24): it
+/// equioscillates, and each cliff would need a resonant section of its own.
 #[test]
 #[ignore = "known gap: hard bound of a strongly scattered envelope (σ = 0.5) exceeds it by 5.2 dB at orders 12–24"]
 fn strongly_scattered_envelope_within_3db_at_order_12() {
