@@ -10,7 +10,7 @@
 //! Evaluation: Horner's rule for `|s| ≤ 1`, and for `|s| > 1` Horner's rule on the reversed
 //! coefficients in `1/s`, `p(s) = sⁿ · Σ c_k s^{k−n}`, so every intermediate stays bounded
 //! by the coefficients and the rounding error is relative to `Σ |c_k| |s|^k`
-//! (N. J. Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., §5.1).
+//! (N. J. Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., SIAM, 2002, §5.1).
 
 use crate::error::{Error, Result};
 use num_complex::Complex64;

@@ -1,5 +1,10 @@
 //! Stages 2–3: the MIMO H1 estimate and the parametric 2 × 2 model (paper §III-B/C;
 //! TARGETS.md I1–I9).
+//!
+//! References: J. S. Bendat and A. G. Piersol, *Random Data*, 4th ed., Wiley, 2010, ch. 9
+//! (H1 and its variance); R. Pintelon and J. Schoukens, *System Identification: A Frequency
+//! Domain Approach*, IEEE Press, 2001 (the weighted nonlinear least-squares fit, the paper's
+//! reference \[10\]).
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;

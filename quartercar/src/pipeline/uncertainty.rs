@@ -7,7 +7,8 @@
 //! estimate). It is raised to `s_i(f) = max_j s_ij` where the data cannot resolve more; its
 //! running maximum over ±1/12 decade, and a stable minimum-phase weight fitted to that
 //! envelope in log magnitude with a 6× penalty on under-bounding (order 12 for a_b, 4 for
-//! a_w, as the paper).
+//! a_w, as the paper). The variance of the H1 estimate is Bendat and Piersol's (*Random
+//! Data*, 4th ed., Wiley, 2010, ch. 9).
 //!
 //! Taking the variance out is ours too. Without it, where the estimate is noisy the realized
 //! residual alone decides: on seed 161 the `i_v → a_b` residual at 0.49 Hz was 1.8 σ

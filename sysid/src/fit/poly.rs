@@ -1,5 +1,8 @@
 //! Small polynomial and least-squares kernels used by the fits. Polynomials are real,
 //! coefficients in ascending powers (`c[k]` multiplies `x^k`).
+//!
+//! Reference: Horner's rule and its error bound, N. J. Higham, *Accuracy and Stability of
+//! Numerical Algorithms*, 2nd ed., SIAM, 2002, §5.1.
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
