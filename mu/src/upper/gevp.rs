@@ -56,8 +56,10 @@ const MAX_NEWTON: usize = 60;
 
 /// A real basis of the structured (D, G) pairs, with the constant matrices of the LMI.
 struct Basis {
-    /// Eᵢ restricted to D (zero for G parameters), n×n.
+    /// Eᵢ as a D (zero for G parameters), n×n.
     d: Vec<DMatrix<Complex64>>,
+    /// Eᵢ as a G (zero for D parameters), n×n.
+    g: Vec<DMatrix<Complex64>>,
     /// Eᵢ − ε_D (tr Eᵢ / n) I: the floor constraint D ⪰ ε_D (tr D / n) I is Σ xᵢ (this) ≻ 0.
     df: Vec<DMatrix<Complex64>>,
     /// Aᵢ: MᴴEᵢM for a D parameter, j(EᵢM − MᴴEᵢ) for a G parameter.
@@ -111,6 +113,7 @@ impl Basis {
         let mh = m.adjoint();
         let mut b = Basis {
             d: Vec::new(),
+            g: Vec::new(),
             df: Vec::new(),
             a: Vec::new(),
             is_d: Vec::new(),
@@ -138,6 +141,7 @@ impl Basis {
                 b.tr.push(tr);
                 b.w.push(0.0);
                 b.d.push(e);
+                b.g.push(DMatrix::zeros(n, n));
                 b.is_d.push(true);
                 x.push(xi);
             }
@@ -151,6 +155,7 @@ impl Basis {
                     b.tr.push(0.0);
                     b.d.push(DMatrix::zeros(n, n));
                     b.df.push(DMatrix::zeros(n, n));
+                    b.g.push(e);
                     b.is_d.push(false);
                     x.push(xi);
                 }
@@ -178,6 +183,16 @@ impl Basis {
         (d, a)
     }
 
+    /// G at x.
+    fn assemble_g(&self, x: &DVector<f64>) -> DMatrix<Complex64> {
+        let n = self.a[0].nrows();
+        let mut g = DMatrix::zeros(n, n);
+        for i in (0..self.len()).filter(|&i| !self.is_d[i]) {
+            g += &self.g[i] * Complex64::new(x[i], 0.0);
+        }
+        g
+    }
+
     /// ‖G‖²_F at x.
     fn g_norm2(&self, x: &DVector<f64>) -> f64 {
         (0..self.len()).map(|i| self.w[i] * x[i] * x[i]).sum()
@@ -195,18 +210,17 @@ impl Basis {
     }
 }
 
-/// L⁻¹ H L⁻ᴴ for the Cholesky factor L of a Hermitian PD matrix.
-fn congruence(ch: &Cholesky<Complex64, Dyn>, h: &DMatrix<Complex64>) -> DMatrix<Complex64> {
+/// L⁻¹ H L⁻ᴴ for the Cholesky factor L of a Hermitian PD matrix; None if L is singular.
+fn congruence(ch: &Cholesky<Complex64, Dyn>, h: &DMatrix<Complex64>) -> Option<DMatrix<Complex64>> {
     let l = ch.l_dirty();
-    let y = l.solve_lower_triangular(h).unwrap_or_else(|| h.clone());
+    let y = l.solve_lower_triangular(h)?;
     l.solve_lower_triangular(&y.adjoint())
-        .unwrap_or_else(|| y.clone())
 }
 
 /// λ_max(A, D) = λ_max(L⁻¹AL⁻ᴴ), D = LLᴴ; None if D is not positive definite.
 fn gen_lambda_max(d: &DMatrix<Complex64>, a: &DMatrix<Complex64>) -> Option<f64> {
     let ch = Cholesky::new(d.clone())?;
-    let l = lambda_max(&congruence(&ch, a));
+    let l = lambda_max(&congruence(&ch, a)?);
     l.is_finite().then_some(l)
 }
 
@@ -265,12 +279,17 @@ impl Barrier<'_> {
             return None;
         }
         // Wᵢ = L_F⁻¹FᵢL_F⁻ᴴ with Fᵢ = λEᵢ − Aᵢ; Vᵢ = L_D⁻¹EᵢL_D⁻ᴴ.
-        let w: Vec<DMatrix<Complex64>> = (0..p)
+        let w = (0..p)
             .map(|i| congruence(&cf, &(&b.d[i] * lam - &b.a[i])))
-            .collect();
-        let v: Vec<Option<DMatrix<Complex64>>> = (0..p)
-            .map(|i| b.is_d[i].then(|| congruence(&cd, &b.df[i])))
-            .collect();
+            .collect::<Option<Vec<_>>>()?;
+        let mut v: Vec<Option<DMatrix<Complex64>>> = Vec::with_capacity(p);
+        for i in 0..p {
+            v.push(if b.is_d[i] {
+                Some(congruence(&cd, &b.df[i])?)
+            } else {
+                None
+            });
+        }
         let mut g = DVector::zeros(p);
         let mut h = DMatrix::zeros(p, p);
         for i in 0..p {
@@ -406,18 +425,7 @@ pub(super) fn minimize(
         lam = l + THETA * gap;
     }
     let (d, _) = b.assemble(&best.1);
-    let mut g = DMatrix::zeros(n, n);
-    // G = Σ xᵢEᵢ over the G parameters, in the same order as `Basis::new`.
-    let mut k = b.is_d.iter().filter(|&&f| f).count();
-    for (i, blk) in s.blocks().iter().enumerate() {
-        if let Block::RepeatedReal(kk) = *blk {
-            let zero = DMatrix::zeros(n, n);
-            for (e, _) in hermitian_basis(n, s.rows_of(i).start, kk, &zero) {
-                g += e * Complex64::new(best.1[k], 0.0);
-                k += 1;
-            }
-        }
-    }
+    let g = b.assemble_g(&best.1);
     Some((d, g, best.0))
 }
 

@@ -351,19 +351,21 @@ fn polish(m: &DMatrix<Complex64>, s: &BlockStructure, u: MuUpper) -> MuUpper {
     let Some((p, gh)) = gevp::scalings(s, &d, &g) else {
         return u;
     };
-    match certify(m, p, gh) {
+    match certify(m, p.clone(), p, gh) {
         Some(v) if v.value < u.value => v,
         _ => u,
     }
 }
 
-/// The bound evaluated directly at the scalings P (normalized) and Ĝ.
+/// The bound evaluated directly at the scalings (dl, dr), normalized, and Ĝ; None if dr is
+/// singular or the value is not finite.
 fn certify(
     m: &DMatrix<Complex64>,
-    p: DMatrix<Complex64>,
+    dl: DMatrix<Complex64>,
+    dr: DMatrix<Complex64>,
     g: DMatrix<Complex64>,
 ) -> Option<MuUpper> {
-    let (dl, dr) = normalize(p.clone(), p);
+    let (dl, dr) = normalize(dl, dr);
     let x = &dl * m * dr.clone().try_inverse()?;
     let ev = h_of(&x, &g).symmetric_eigenvalues();
     let lmax = ev.max();
@@ -406,25 +408,11 @@ fn finish_mixed(
         }
     }
     let (dl, dr) = sc.matrices(s);
-    let (dl, dr) = normalize(dl, dr);
-    let dri = dr.clone().try_inverse().ok_or_else(|| Error::Argument {
+    certify(m, dl, dr, g).ok_or_else(|| Error::Argument {
         what: "scaling".into(),
-        why: "the optimized D is singular (M too badly scaled)".into(),
-    })?;
-    let x = &dl * m * dri;
-    let ev = h_of(&x, &g).symmetric_eigenvalues();
-    let lmax = ev.max();
-    if !(lmax.is_finite() && ev.iter().all(|l| l.is_finite())) {
-        return Err(Error::Argument {
-            what: "scaling".into(),
-            why: "the optimized D, G overflow when applied to M (M too badly scaled)".into(),
-        });
-    }
-    Ok(MuUpper {
-        value: lmax.max(0.0).sqrt(),
-        d: dl,
-        d_right: dr,
-        g: Some(g),
+        why: "the optimized D is singular, or D and G overflow when applied to M (M too badly \
+              scaled)"
+            .into(),
     })
 }
 

@@ -90,18 +90,9 @@ impl Poles {
     }
 }
 
-/// Weighted least squares `min ‖diag(s)(M x − r)‖` with the columns scaled to unit norm.
-fn lsq(m: &DMatrix<f64>, r: &DVector<f64>) -> Option<DVector<f64>> {
-    let nc = m.ncols();
-    let norms: Vec<f64> = (0..nc)
-        .map(|j| m.column(j).norm().max(f64::MIN_POSITIVE))
-        .collect();
-    let mut ms = m.clone();
-    for (j, &nj) in norms.iter().enumerate() {
-        ms.column_mut(j).scale_mut(1.0 / nj);
-    }
-    let x = ms.svd(true, true).solve(r, 1e-13).ok()?;
-    let x = DVector::from_fn(nc, |j, _| x[j] / norms[j]);
+/// Least squares `min ‖M x − r‖` (column-scaled QR, SVD fallback: [`crate::fit::poly::lstsq`]).
+fn lsq(m: DMatrix<f64>, r: &DVector<f64>) -> Option<DVector<f64>> {
+    let (x, _) = crate::fit::poly::lstsq(m, r).ok()?;
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
@@ -175,7 +166,7 @@ pub(super) fn start(data: &Data, n: usize) -> Option<Params> {
             m[(i, n)] = wt[i];
             r[i] = wt[i] * f[i];
         }
-        let sol = lsq(&m, &r)?;
+        let sol = lsq(m, &r)?;
         let (a, b) = poles.realization();
         let ct = DVector::from_fn(n, |j, _| sol[n + 1 + j]);
         let ev = robctl_lti::linalg::eigvals(&(a - &b * ct.transpose())).ok()?;
@@ -196,7 +187,7 @@ pub(super) fn start(data: &Data, n: usize) -> Option<Params> {
         m[(i, n)] = wt[i];
         r[i] = wt[i] * f[i];
     }
-    let sol = lsq(&m, &r)?;
+    let sol = lsq(m, &r)?;
     let d = sol[n];
     if !(d > 0.0 && d.is_finite()) {
         return None;
